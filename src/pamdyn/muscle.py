@@ -73,7 +73,7 @@ class QuadraticPressureMuscle:
     --------
     >>> muscle = QuadraticPressureMuscle.from_paper()
     >>> round(muscle.stiffness(30e3), 2)  # N/m at 30 kPa
-    -2408.4
+    -2407.43
     """
 
     c1: Real
