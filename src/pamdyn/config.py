@@ -1,0 +1,613 @@
+"""Case files: TOML descriptions of a study, resolved to the core's SI records.
+
+A case file names the physical system (Eqs. 1-2 of [1]_), the pressure input
+(Eq. 4) and the options of each analysis.  Every physical value may carry its
+unit as a string (``stiffness = "8 N/mm"``); it is converted to SI once, here, by
+`pamdyn.units`.  Keys that a file leaves out take the Table 1 values of [1]_, so
+a partial file overrides only what it names, and no file at all is the paper's
+case 1.  The schema is documented in ``docs/howto/case-files.md`` and in the
+annotated ``examples/case.toml``.
+
+Everything wrong with a file -- an unknown section or key, a wrong dimension
+(``"12 kPa"`` for a stiffness), a value that is not a number, an out-of-range
+value, two keys that exclude each other -- raises `CaseError`, whose message
+names the file, the key and what was expected.
+
+References
+----------
+.. [1] B. Kalita and S. K. Dwivedy, Eqs. (1)-(7), Tables 1 and 2.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import tomllib
+import warnings
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+from pamdyn import units
+from pamdyn.muscle import QuadraticPressureMuscle
+from pamdyn.oscillator import NondimensionalOscillator
+from pamdyn.pressure import HarmonicPressure
+from pamdyn.simulate import DEFAULT_RTOL, InitialState
+from pamdyn.system import (
+    STANDARD_GRAVITY,
+    NondimensionalDamping,
+    PAMSystem,
+    ViscousDamping,
+)
+
+__all__ = [
+    "SCHEMA",
+    "Case",
+    "CaseError",
+    "Key",
+    "SimulationOptions",
+    "derived_parameters",
+    "load_case",
+    "parse_override",
+    "resolve_case",
+]
+
+Range = Literal["finite", "positive", "nonnegative"]
+
+
+class CaseError(ValueError):
+    """A case file or a ``--set`` override is invalid.
+
+    Attributes
+    ----------
+    source : str
+        The file (or ``"--set"``) the bad value came from.
+    key : str
+        The dotted key, e.g. ``"system.stiffness"`` ("" for the whole file).
+    problem : str
+        What was expected and what was got.
+    """
+
+    def __init__(self, source: str, key: str, problem: str) -> None:
+        self.source = source
+        self.key = key
+        self.problem = problem
+        where = f"{source}: {key}" if key else source
+        super().__init__(f"{where}: {problem}")
+
+
+@dataclass(frozen=True, slots=True)
+class Key:
+    """One key of the case-file schema.
+
+    Attributes
+    ----------
+    dimension : str
+        A `pamdyn.units` dimension name ("stiffness", "pressure", ...), or
+        ``"integer"``, ``"choice"``, ``"initial"`` for non-physical keys.
+    default : object
+        The Table 1 value, as a file would write it (``"12 N/mm"``), or None if
+        the key has no default (it is one of an exclusive pair).
+    range : {"finite", "positive", "nonnegative"}
+        Allowed range of the SI value.
+    help : str
+        One line of documentation.
+    display : str
+        Unit in which `case show` prints the value ("" for pure numbers).
+    choices : tuple of str
+        Allowed values of a ``"choice"`` key.
+    """
+
+    dimension: str
+    default: object
+    range: Range = "finite"
+    help: str = ""
+    display: str = ""
+    choices: tuple[str, ...] = ()
+
+
+#: The case-file schema: section -> key -> `Key`.  Defaults are Table 1 of [1]_
+#: (case 1 of Table 2) with the excitation tuned to simple resonance, Ω = 1.
+SCHEMA: dict[str, dict[str, Key]] = {
+    "system": {
+        "mass": Key("mass", "6 kg", "positive", "moving mass m (Table 1 prints '6 N')", "kg"),
+        "stiffness": Key("stiffness", "12 N/mm", "nonnegative", "spring stiffness k", "N/mm"),
+        "mu": Key("dimensionless", 0.02, "nonnegative", "nondimensional damping μ (Eq. 6)"),
+        "eps": Key("dimensionless", 0.1, "positive", "bookkeeping parameter ε of Eq. (7)"),
+        "c": Key(
+            "damping coefficient",
+            None,
+            "nonnegative",
+            "viscous damping coefficient c, instead of mu",
+            "N*s/m",
+        ),
+        "gravity": Key(
+            "acceleration", f"{STANDARD_GRAVITY} m/s^2", "finite", "gravity g along +x", "m/s^2"
+        ),
+    },
+    "muscle": {
+        "c1": Key("force", "-234.25 N", "finite", "stiffness constant c1 (Eq. 2)", "N"),
+        "c2": Key("force per pressure", "1.96 N/kPa", "finite", "c2 (Eq. 2)", "N/kPa"),
+        "c3": Key(
+            "force per pressure squared", "-0.003 N/kPa^2", "finite", "c3 (Eq. 2)", "N/kPa^2"
+        ),
+        "d1": Key("force", "-100 N", "finite", "offset force constant d1 (Eq. 2)", "N"),
+        "d2": Key("force per pressure", "1 N/kPa", "finite", "d2 (Eq. 2)", "N/kPa"),
+        "lmax": Key("length", "74 mm", "positive", "maximum muscle length lmax", "mm"),
+    },
+    "pressure": {
+        "mean": Key("pressure", "30 kPa", "nonnegative", "mean gauge pressure Pm (Eq. 4)", "kPa"),
+        "amplitude": Key("pressure", "7 kPa", "nonnegative", "pressure amplitude P0", "kPa"),
+        "frequency_ratio": Key(
+            "dimensionless", 1.0, "positive", "Ω = Ω̄/ω0 (1: simple, 2: principal parametric)"
+        ),
+        "frequency": Key(
+            "frequency", None, "positive", "excitation frequency Ω̄, instead of frequency_ratio"
+        ),
+    },
+    "simulation": {
+        "periods": Key("dimensionless", 50, "positive", "length of the run in excitation periods"),
+        "duration": Key("time", None, "positive", "length of the run in time, instead", "s"),
+        "initial": Key("initial", "equilibrium", help="'equilibrium', 'rest' or {x=, v=}"),
+        "samples_per_period": Key("integer", 64, "positive", "output samples per period"),
+        "equation": Key(
+            "choice",
+            "eq7",
+            help="'eq7' (canonical Eq. 7) or 'eq3' (dimensional Eq. 3)",
+            choices=("eq7", "eq3"),
+        ),
+        "rtol": Key(
+            "dimensionless", DEFAULT_RTOL, "positive", "relative tolerance of the integrator"
+        ),
+    },
+}
+
+#: Pairs of keys of which a file may give at most one.
+EXCLUSIVE: tuple[tuple[str, str, str], ...] = (
+    ("system", "mu", "c"),
+    ("pressure", "frequency_ratio", "frequency"),
+    ("simulation", "periods", "duration"),
+)
+
+_TOP_LEVEL = {"title"}
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class SimulationOptions:
+    """Options of a time response (the ``[simulation]`` section).
+
+    Attributes
+    ----------
+    periods : float or None
+        Length of the run in excitation periods (exclusive with `duration`).
+    duration : float or None
+        Length of the run in s.
+    initial : InitialState
+        ``"equilibrium"``, ``"rest"`` or ``(x0 [m], v0 [m/s])``.
+    samples_per_period : int
+        Output samples per excitation period.
+    equation : {"eq7", "eq3"}
+        Integrate the canonical Eq. (7) or the dimensional Eq. (3).
+    rtol : float
+        Relative tolerance of the integrator.
+    """
+
+    periods: float | None
+    duration: float | None
+    initial: InitialState
+    samples_per_period: int
+    equation: Literal["eq7", "eq3"]
+    rtol: float
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Case:
+    """A resolved case: the core records plus the SI values they were built from.
+
+    Attributes
+    ----------
+    system : PAMSystem
+        Mass, spring, damper and muscle (SI).
+    pressure : HarmonicPressure
+        The pressure input (Pa, rad/s).
+    simulation : SimulationOptions
+        Options of the time response.
+    values : dict
+        section -> key -> resolved value (SI floats; strings for choices), every
+        key of the schema that applies, defaults included.
+    given : dict of str to str
+        Dotted key -> where it was set (the file, or ``"--set section.key"``), for
+        the keys that were set explicitly; the others took their defaults.
+    source : str
+        Where the case came from (a path, or ``"<Table 1 defaults>"``).
+    title : str
+        The file's ``title``, if any.
+    warnings : tuple of str
+        Model-validity warnings raised while building the records.
+    """
+
+    system: PAMSystem
+    pressure: HarmonicPressure
+    simulation: SimulationOptions
+    values: dict[str, dict[str, Any]]
+    given: dict[str, str]
+    source: str
+    title: str = ""
+    warnings: tuple[str, ...] = field(default=())
+
+    def oscillator(self) -> NondimensionalOscillator:
+        """Return the canonical Eq. (7) of this case (warnings silenced; see `warnings`)."""
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return NondimensionalOscillator.from_system(self.system, self.pressure)
+
+
+# ----------------------------------------------------------------- overrides
+def parse_override(text: str) -> tuple[str, str, object]:
+    """Split a ``--set section.key=value`` override into ``(section, key, value)``.
+
+    The value is read as a TOML value if it is one (``2``, ``true``, ``"8 N/mm"``,
+    ``{x = "2 mm", v = "0 m/s"}``), otherwise it is kept as a string, so that
+    ``--set system.stiffness="8 N/mm"`` works after the shell removes the quotes.
+
+    Raises
+    ------
+    CaseError
+        If `text` is not of the form ``section.key=value``.
+    """
+    name, sep, raw = text.partition("=")
+    name = name.strip()
+    section, dot, key = name.partition(".")
+    if not sep or not dot or not section or not key or "." in key:
+        raise CaseError(
+            "--set",
+            name or text,
+            f"expected section.key=value, such as system.stiffness='8 N/mm'; got {text!r}",
+        )
+    raw = raw.strip()
+    if raw == "":
+        raise CaseError("--set", name, "has no value after '='")
+    try:
+        value: object = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return section, key, value
+
+
+# ----------------------------------------------------------------- resolving
+def _suggest(word: str, options: Sequence[str]) -> str:
+    close = difflib.get_close_matches(word, list(options), n=1)
+    allowed = ", ".join(sorted(options))
+    hint = f"; did you mean {close[0]!r}?" if close else ""
+    return f"allowed: {allowed}{hint}"
+
+
+def _check_range(source: str, dotted: str, value: float, spec: Key) -> float:
+    unit = units.dimension(spec.dimension).si if spec.dimension not in ("integer",) else ""
+    shown = f" {unit}" if unit else ""
+    if not math.isfinite(value):
+        raise CaseError(source, dotted, f"must be a finite number{shown}; got {value!r}")
+    if spec.range == "positive" and not value > 0:
+        raise CaseError(source, dotted, f"must be > 0{shown}; got {value!r}{shown}")
+    if spec.range == "nonnegative" and not value >= 0:
+        raise CaseError(source, dotted, f"must be >= 0{shown}; got {value!r}{shown}")
+    return value
+
+
+def _resolve_initial(source: str, dotted: str, raw: object) -> InitialState:
+    if isinstance(raw, str):
+        if raw not in ("equilibrium", "rest"):
+            raise CaseError(
+                source,
+                dotted,
+                f"expected 'equilibrium', 'rest' or a table {{x = '2 mm', v = '0 m/s'}}; "
+                f"got {raw!r}",
+            )
+        return "equilibrium" if raw == "equilibrium" else "rest"
+    if isinstance(raw, Mapping):
+        extra = set(raw) - {"x", "v"}
+        if extra:
+            raise CaseError(source, f"{dotted}.{sorted(extra)[0]}", "unknown key; allowed: v, x")
+        out: list[float] = []
+        for sub, dim in (("x", "length"), ("v", "velocity")):
+            try:
+                value = units.parse_quantity(raw.get(sub, 0.0), dim)
+            except units.UnitError as exc:
+                raise CaseError(source, f"{dotted}.{sub}", str(exc)) from None
+            out.append(_check_range(source, f"{dotted}.{sub}", value, Key(dim, None, "finite")))
+        return (out[0], out[1])
+    raise CaseError(
+        source,
+        dotted,
+        f"expected 'equilibrium', 'rest' or a table {{x = '2 mm', v = '0 m/s'}}; got {raw!r}",
+    )
+
+
+def _resolve_value(source: str, dotted: str, raw: object, spec: Key) -> object:
+    if spec.dimension == "initial":
+        return _resolve_initial(source, dotted, raw)
+    if spec.dimension == "choice":
+        if not isinstance(raw, str) or raw not in spec.choices:
+            allowed = ", ".join(repr(c) for c in spec.choices)
+            raise CaseError(source, dotted, f"expected one of {allowed}; got {raw!r}")
+        return raw
+    if spec.dimension == "integer":
+        if isinstance(raw, bool) or not isinstance(raw, int):
+            raise CaseError(source, dotted, f"expected a whole number; got {raw!r}")
+        _check_range(source, dotted, float(raw), spec)
+        return int(raw)
+    try:
+        value = units.parse_quantity(raw, spec.dimension)
+    except units.UnitError as exc:
+        raise CaseError(source, dotted, str(exc)) from None
+    return _check_range(source, dotted, value, spec)
+
+
+def _merge(
+    layers: Sequence[tuple[str, Mapping[str, Any]]],
+) -> tuple[dict[str, dict[str, tuple[str, object]]], str, dict[str, str]]:
+    """Check names and merge the layers; return section -> key -> (source, raw value)."""
+    merged: dict[str, dict[str, tuple[str, object]]] = {s: {} for s in SCHEMA}
+    title = ""
+    given: dict[str, str] = {}
+    for source, data in layers:
+        for section, content in data.items():
+            if section in _TOP_LEVEL:
+                if not isinstance(content, str):
+                    raise CaseError(source, section, f"expected a string; got {content!r}")
+                title = content
+                continue
+            if section not in SCHEMA:
+                if not isinstance(content, Mapping):
+                    raise CaseError(
+                        source,
+                        section,
+                        "unknown top-level key; put parameters in a section such as "
+                        f"[system] ({_suggest(section, [*SCHEMA, *_TOP_LEVEL])})",
+                    )
+                raise CaseError(
+                    source, f"[{section}]", f"unknown section ({_suggest(section, list(SCHEMA))})"
+                )
+            if not isinstance(content, Mapping):
+                raise CaseError(
+                    source, section, f"expected a section [{section}]; got {content!r}"
+                )
+            for key, raw in content.items():
+                if key not in SCHEMA[section]:
+                    raise CaseError(
+                        source,
+                        f"{section}.{key}",
+                        f"unknown key ({_suggest(key, list(SCHEMA[section]))})",
+                    )
+                # a later layer that sets one of an exclusive pair replaces the other
+                for sec, a, b in EXCLUSIVE:
+                    if sec == section and key in (a, b):
+                        other = b if key == a else a
+                        if other in merged[section] and merged[section][other][0] != source:
+                            del merged[section][other]
+                            given.pop(f"{section}.{other}", None)
+                merged[section][key] = (source, raw)
+                given[f"{section}.{key}"] = source
+    for sec, a, b in EXCLUSIVE:
+        if a in merged[sec] and b in merged[sec]:
+            raise CaseError(
+                merged[sec][b][0],
+                f"{sec}.{b}",
+                f"give either {sec}.{a} or {sec}.{b}, not both",
+            )
+    return merged, title, given
+
+
+def resolve_case(
+    data: Mapping[str, Any] | None = None,
+    *,
+    source: str = "<case>",
+    overrides: Sequence[str] = (),
+) -> Case:
+    """Resolve a parsed case file (a TOML table) and overrides into a `Case`.
+
+    Parameters
+    ----------
+    data : mapping, optional
+        The parsed TOML document; None or ``{}`` for the Table 1 defaults.
+    source : str, optional
+        Name of the file, quoted in errors.
+    overrides : sequence of str, optional
+        ``section.key=value`` strings (see `parse_override`), applied after `data`.
+
+    Returns
+    -------
+    Case
+        The resolved case.
+
+    Raises
+    ------
+    CaseError
+        For any invalid key or value; the message names the source and the key.
+    """
+    layers: list[tuple[str, Mapping[str, Any]]] = [(source, data or {})]
+    for text in overrides:
+        section, key, value = parse_override(text)
+        layers.append((f"--set {section}.{key}", {section: {key: value}}))
+    merged, title, given = _merge(layers)
+
+    values: dict[str, dict[str, Any]] = {}
+    for section, keys in SCHEMA.items():
+        values[section] = {}
+        for key, spec in keys.items():
+            if key in merged[section]:
+                src, raw = merged[section][key]
+            else:
+                src, raw = "<Table 1 defaults>", spec.default
+            if raw is None:
+                continue
+            values[section][key] = _resolve_value(src, f"{section}.{key}", raw, spec)
+    # keys left to their defaults that an exclusive partner replaced
+    for sec, a, b in EXCLUSIVE:
+        if b in values[sec] and f"{sec}.{a}" not in given:
+            values[sec].pop(a, None)
+    return _build(values, given, source, title)
+
+
+def _build(
+    values: dict[str, dict[str, Any]], given: dict[str, str], source: str, title: str
+) -> Case:
+    sysv, musv, prv, simv = (values[s] for s in ("system", "muscle", "pressure", "simulation"))
+    caught: list[str] = []
+    with warnings.catch_warnings(record=True) as record:
+        warnings.simplefilter("always")
+        muscle = QuadraticPressureMuscle(**musv)
+        damping: ViscousDamping | NondimensionalDamping
+        if "c" in sysv:
+            damping = ViscousDamping(coefficient=sysv["c"])
+        else:
+            damping = NondimensionalDamping(mu=sysv["mu"], eps=sysv["eps"])
+        system = PAMSystem(
+            mass=sysv["mass"],
+            stiffness=sysv["stiffness"],
+            muscle=muscle,
+            damping=damping,
+            gravity=sysv["gravity"],
+        )
+        try:
+            if "frequency" in prv:
+                pressure = HarmonicPressure(
+                    mean=prv["mean"],
+                    amplitude=prv["amplitude"],
+                    angular_frequency=prv["frequency"],
+                )
+                system.natural_frequency(pressure)  # raises if there is no equilibrium
+            else:
+                pressure = system.tuned_pressure(
+                    mean=prv["mean"],
+                    amplitude=prv["amplitude"],
+                    frequency_ratio=prv["frequency_ratio"],
+                )
+        except ValueError as exc:
+            if "effective_stiffness" not in str(exc):
+                raise
+            raise CaseError(
+                source,
+                "system.stiffness",
+                "the spring is too soft for this muscle and pressure: "
+                + str(exc).split(": ", 1)[-1].rstrip("."),
+            ) from None
+        osc = NondimensionalOscillator.from_system(system, pressure, eps=sysv["eps"])
+    for w in record:
+        text = str(w.message)
+        if text not in caught:
+            caught.append(text)
+    for text in osc.validity_warnings():
+        if text not in caught:
+            caught.append(text)
+    sim = SimulationOptions(
+        periods=simv.get("periods"),
+        duration=simv.get("duration"),
+        initial=simv["initial"],
+        samples_per_period=simv["samples_per_period"],
+        equation=simv["equation"],
+        rtol=simv["rtol"],
+    )
+    return Case(
+        system=system,
+        pressure=pressure,
+        simulation=sim,
+        values=values,
+        given=given,
+        source=source,
+        title=title,
+        warnings=tuple(caught),
+    )
+
+
+def load_case(path: str | Path | None = None, *, overrides: Sequence[str] = ()) -> Case:
+    """Read a TOML case file and resolve it (and `overrides`) into a `Case`.
+
+    Parameters
+    ----------
+    path : str or Path, optional
+        The case file; None for the Table 1 defaults.
+    overrides : sequence of str, optional
+        ``section.key=value`` strings applied after the file.
+
+    Returns
+    -------
+    Case
+        The resolved case.
+
+    Raises
+    ------
+    CaseError
+        If the file cannot be read, is not valid TOML, or has an invalid key or
+        value.
+
+    Examples
+    --------
+    >>> case = load_case(overrides=["system.stiffness=8 N/mm"])
+    >>> case.system.stiffness
+    8000.0
+    """
+    if path is None:
+        return resolve_case({}, source="<Table 1 defaults>", overrides=overrides)
+    p = Path(path)
+    try:
+        text = p.read_bytes().decode("utf-8")
+    except FileNotFoundError:
+        raise CaseError(str(p), "", "no such case file") from None
+    except IsADirectoryError:
+        raise CaseError(str(p), "", "is a directory, not a case file") from None
+    except UnicodeDecodeError:
+        raise CaseError(str(p), "", "is not UTF-8 text (a TOML case file is)") from None
+    except OSError as exc:
+        raise CaseError(str(p), "", f"cannot be read: {exc.strerror}") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(str(p), "", f"is not valid TOML: {exc}") from None
+    return resolve_case(data, source=str(p), overrides=overrides)
+
+
+# ----------------------------------------------------------------- derived
+def derived_parameters(case: Case) -> dict[str, tuple[float, str, str]]:
+    """Return the derived parameters of a case: name -> (SI value, SI unit, description).
+
+    Contains ω0 (Eq. 5) in rad/s and Hz, the excitation frequency Ω̄ and ratio Ω,
+    the damping coefficient c, the mean effective stiffness, the static offset
+    εf1 (the mean position, Eq. 6) and the ε-scaled coefficients of Eq. (7).
+    """
+    osc = case.oscillator()
+    system, pressure = case.system, case.pressure
+    w0 = float(osc.omega0)
+    W = float(pressure.angular_frequency)
+    e = float(osc.eps)
+    L = float(osc.length)
+    return {
+        "omega0": (w0, "rad/s", "natural frequency ω0 (Eq. 5)"),
+        "omega0_hz": (w0 / (2 * math.pi), "Hz", "natural frequency ω0/2π"),
+        "excitation_frequency": (W, "rad/s", "excitation frequency Ω̄"),
+        "excitation_frequency_hz": (W / (2 * math.pi), "Hz", "excitation frequency Ω̄/2π"),
+        "excitation_period": (2 * math.pi / W, "s", "excitation period 2π/Ω̄"),
+        "Omega": (float(osc.Omega), "", "frequency ratio Ω = Ω̄/ω0 (Eq. 6)"),
+        "damping_coefficient": (
+            float(system.damping_coefficient(pressure)),
+            "N*s/m",
+            "damping coefficient c = 2εμmω0",
+        ),
+        "effective_stiffness": (
+            float(system.mean_effective_stiffness(pressure)),
+            "N/m",
+            "mean effective stiffness mω0²",
+        ),
+        "static_offset": (float(osc.static_offset) * L, "m", "static offset εf1 (mean position)"),
+        "eps_mu": (e * float(osc.mu), "", "εμ"),
+        "eps_p1": (e * float(osc.p1), "", "εp1"),
+        "eps_p2": (e * float(osc.p2), "", "εp2"),
+        "eps_f1": (e * float(osc.f1) * L, "m", "εf1"),
+        "eps_f2": (e * float(osc.f2) * L, "m", "εf2"),
+        "mu": (float(osc.mu), "", "μ"),
+        "p1": (float(osc.p1), "", "p1 (Eq. 7)"),
+        "p2": (float(osc.p2), "", "p2 (Eq. 7)"),
+        "f1": (float(osc.f1) * L, "m", "f1 (Eq. 7)"),
+        "f2": (float(osc.f2) * L, "m", "f2 (Eq. 7)"),
+    }

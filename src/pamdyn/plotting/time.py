@@ -1,0 +1,106 @@
+"""Time responses and phase portraits, as in Figs. 3 and 4 of [1]_.
+
+Both functions take any result with time ``t`` [s], displacement ``x`` [m] and
+(for the phase portrait) velocity ``v`` [m/s] -- a `pamdyn.TimeResponse`, or a
+multiple-scales reconstruction with the same attributes -- and draw in mm.
+
+References
+----------
+.. [1] B. Kalita and S. K. Dwivedy, Figs. 3-4.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any, Protocol
+
+import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
+
+__all__ = ["plot_phase_portrait", "plot_time_response"]
+
+
+class _Timed(Protocol):
+    @property
+    def t(self) -> Any: ...  # pragma: no cover
+
+    @property
+    def x(self) -> Any: ...  # pragma: no cover
+
+
+def _axes(ax: Axes | None) -> Axes:
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+
+    _, new = plt.subplots()
+    return new
+
+
+def _rows(arr: Any) -> np.ndarray:
+    a = np.asarray(arr, dtype=np.float64)
+    return a.reshape(-1, a.shape[-1]) if a.ndim > 1 else a[None, :]
+
+
+def plot_time_response(
+    result: _Timed, *, ax: Axes | None = None, label: str | None = None, **style: Any
+) -> Axes:
+    """Draw the displacement x(t) in mm against t in s (Figs. 3a, 4a of [1]_).
+
+    Parameters
+    ----------
+    result : TimeResponse or similar
+        Anything with ``t`` [s] and ``x`` [m]; a family (``x`` of shape (..., n))
+        draws one line per member.
+    ax : matplotlib Axes, optional
+        Axes to draw on; new ones if None.
+    label : str, optional
+        Legend label.
+    **style
+        Passed to `Axes.plot`.
+
+    Returns
+    -------
+    matplotlib Axes
+        The axes drawn on.
+    """
+    axes = _axes(ax)
+    t = _rows(result.t)
+    x = _rows(result.x) * 1e3
+    for i in range(x.shape[0]):
+        axes.plot(t[min(i, t.shape[0] - 1)], x[i], label=label if i == 0 else None, **style)
+    axes.set_xlabel("time t [s]")
+    axes.set_ylabel("displacement x [mm]")
+    return axes
+
+
+def plot_phase_portrait(
+    result: Any, *, ax: Axes | None = None, label: str | None = None, **style: Any
+) -> Axes:
+    """Draw the phase portrait, velocity in mm/s against displacement in mm (Figs. 3b, 4b).
+
+    Parameters
+    ----------
+    result : TimeResponse or similar
+        Anything with ``x`` [m] and ``v`` [m/s].
+    ax : matplotlib Axes, optional
+        Axes to draw on; new ones if None.
+    label : str, optional
+        Legend label.
+    **style
+        Passed to `Axes.plot`.
+
+    Returns
+    -------
+    matplotlib Axes
+        The axes drawn on.
+    """
+    axes = _axes(ax)
+    x = _rows(result.x) * 1e3
+    v = _rows(result.v) * 1e3
+    for i in range(x.shape[0]):
+        axes.plot(x[i], v[i], label=label if i == 0 else None, **style)
+    axes.set_xlabel("displacement x [mm]")
+    axes.set_ylabel("velocity dx/dt [mm/s]")
+    return axes

@@ -1,0 +1,287 @@
+"""Quantities at the boundary: parse ``"12 N/mm"`` to SI floats, format SI floats with units.
+
+This is the only pamdyn module that imports pint (see ``DESIGN.md``, "units at
+the edges only").  The registry is built on first use, so importing this module
+is cheap.  Everything it returns is a plain Python ``float`` in SI units: the
+core never sees a pint Quantity.
+
+Conventions
+-----------
+* A string carries its unit: ``"12 N/mm"``, ``"30 kPa"``, ``"74 mm"``,
+  ``"-0.003 N/kPa^2"`` (``²`` works too).
+* A bare number (``12000`` or ``"12000"``) is read in the SI unit of the quantity
+  (N/m for a stiffness, Pa for a pressure) — except a frequency, which must say
+  whether it is in Hz or rad/s.
+* Frequencies: a unit that contains an angle (``rad/s``, ``rpm``, ``deg/s``) is an
+  angular frequency; ``Hz``, ``kHz`` or ``1/s`` are cycles per second and are
+  multiplied by 2π.  pint alone would read ``"6.4 Hz"`` as 6.4 rad/s, which is
+  why frequencies have their own parser, `parse_angular_frequency`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+__all__ = [
+    "Dimension",
+    "UnitError",
+    "convert",
+    "dimension",
+    "format_quantity",
+    "parse_angular_frequency",
+    "parse_quantity",
+]
+
+
+class UnitError(ValueError):
+    """A value could not be read as a quantity of the expected dimension.
+
+    The message says what was expected and what was got; the caller (the case
+    file reader) prefixes the file and the key.
+    """
+
+
+@dataclass(frozen=True, slots=True)
+class Dimension:
+    """A physical dimension known by its SI unit and a plain-language name.
+
+    Attributes
+    ----------
+    name : str
+        What the quantity is ("stiffness", "pressure"), quoted in errors.
+    si : str
+        The SI unit that values are converted to, as pint spells it.
+    example : str
+        A valid example quoted in errors, e.g. ``"12 N/mm"``.
+    """
+
+    name: str
+    si: str
+    example: str
+
+
+_DIMENSIONS: dict[str, Dimension] = {
+    d.name: d
+    for d in (
+        Dimension("mass", "kg", "6 kg"),
+        Dimension("stiffness", "N/m", "12 N/mm"),
+        Dimension("damping coefficient", "N*s/m", "30 N*s/m"),
+        Dimension("acceleration", "m/s^2", "9.81 m/s^2"),
+        Dimension("force", "N", "-234.25 N"),
+        Dimension("force per pressure", "N/Pa", "1.96 N/kPa"),
+        Dimension("force per pressure squared", "N/Pa^2", "-0.003 N/kPa^2"),
+        Dimension("length", "m", "74 mm"),
+        Dimension("pressure", "Pa", "30 kPa"),
+        Dimension("time", "s", "2 s"),
+        Dimension("velocity", "m/s", "0 m/s"),
+        Dimension("frequency", "rad/s", "6.4 Hz"),
+        Dimension("dimensionless", "", "0.02"),
+    )
+}
+
+
+def dimension(name: str) -> Dimension:
+    """Return the `Dimension` called `name` (e.g. ``"stiffness"``)."""
+    return _DIMENSIONS[name]
+
+
+@lru_cache(maxsize=1)
+def _registry() -> Any:
+    import pint
+
+    ureg: Any = pint.UnitRegistry()
+    ureg.formatter.default_format = "~P"
+    return ureg
+
+
+def _quantity(text: str) -> Any:
+    """Parse `text` with pint; raise `UnitError` with the reason if it cannot."""
+    import pint
+
+    ureg = _registry()
+    stripped = text.strip()
+    if not stripped:
+        raise UnitError("got an empty string")
+    try:
+        q: Any = ureg.Quantity(stripped)
+    except pint.UndefinedUnitError as exc:
+        raise UnitError(f"got {text!r}: unknown unit {exc.unit_names!s}") from None
+    except Exception:  # pint raises assorted parser errors (tokenize, Syntax, Attribute)
+        raise UnitError(f"got {text!r}, which is not a number with a unit") from None
+    if not isinstance(q, ureg.Quantity):  # a bare number such as "12"
+        q = ureg.Quantity(float(q), "")
+    magnitude = q.magnitude
+    if isinstance(magnitude, bool) or not isinstance(magnitude, int | float):
+        raise UnitError(f"got {text!r}, which is not a single number with a unit")
+    return q
+
+
+def _number(value: object) -> float | None:
+    """Return `value` as a float if it is a real number (not a bool), else None."""
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, int | float):
+        return float(value)
+    return None
+
+
+def _expected(dim: Dimension) -> str:
+    if dim.si == "":
+        return "a plain number"
+    return f"a {dim.name} such as {dim.example!r} (SI unit {dim.si})"
+
+
+def parse_quantity(value: object, dim: Dimension | str) -> float:
+    """Return `value` converted to the SI unit of `dim`, as a float.
+
+    Parameters
+    ----------
+    value : float, int or str
+        A number (read in the SI unit of `dim`) or a string with a unit,
+        e.g. ``"12 N/mm"``.
+    dim : Dimension or str
+        The expected dimension, or its name (see `dimension`).
+
+    Returns
+    -------
+    float
+        The value in SI units (N/m, Pa, m, kg, ...).  It may be NaN or infinite
+        if the input was; range checks belong to the caller.
+
+    Raises
+    ------
+    UnitError
+        If `value` is not a number or a string with a unit of dimension `dim`.
+
+    Examples
+    --------
+    >>> parse_quantity("12 N/mm", "stiffness")
+    12000.0
+    >>> parse_quantity("-0.003 N/kPa^2", "force per pressure squared")
+    -3e-09
+    """
+    d = dimension(dim) if isinstance(dim, str) else dim
+    if d.name == "frequency":
+        return parse_angular_frequency(value)
+    number = _number(value)
+    if number is not None:
+        return number
+    if not isinstance(value, str):
+        raise UnitError(f"expected {_expected(d)}; got {value!r} of type {type(value).__name__}")
+    q = _quantity(value)
+    target = _registry().Unit(d.si)
+    if q.dimensionality != target.dimensionality:
+        got = "a plain number" if q.dimensionless else f"{q.units:~P} ({_name_of(q)})"
+        hint = ""
+        if d.name == "mass" and q.check("[force]"):
+            hint = (
+                "; Table 1's '6 N' is a 6 kg mass, so write '6 kg' (a weight W in N means W/g kg)"
+            )
+        raise UnitError(f"expected {_expected(d)}; got {value!r}, which is {got}{hint}")
+    return float(q.to(target).magnitude)
+
+
+def _name_of(q: Any) -> str:
+    """Return a plain-language name for the dimension of `q`, or its dimensionality."""
+    ureg = _registry()
+    for d in _DIMENSIONS.values():
+        if d.si and q.dimensionality == ureg.Unit(d.si).dimensionality:
+            return "a " + d.name
+    return f"dimension {q.dimensionality}"
+
+
+def parse_angular_frequency(value: object) -> float:
+    """Return a frequency in rad/s from ``"6.4 Hz"``, ``"40 rad/s"`` or ``"300 rpm"``.
+
+    Parameters
+    ----------
+    value : str
+        A frequency with its unit.  Units that contain an angle (``rad/s``,
+        ``deg/s``, ``rpm``) are angular; ``Hz``, ``kHz``, ``1/s`` count cycles and
+        are multiplied by 2π.  A bare number is refused because it is ambiguous.
+
+    Returns
+    -------
+    float
+        Angular frequency in rad/s.
+
+    Raises
+    ------
+    UnitError
+        If `value` is a bare number, has no unit of 1/time, or cannot be parsed.
+
+    Examples
+    --------
+    >>> round(parse_angular_frequency("6.4 Hz"), 3)
+    40.212
+    >>> parse_angular_frequency("40 rad/s")
+    40.0
+    """
+    d = _DIMENSIONS["frequency"]
+    if _number(value) is not None:
+        raise UnitError(
+            f"expected a frequency with its unit, such as '6.4 Hz' or '40 rad/s'; got {value!r} "
+            "with no unit (Hz and rad/s differ by 2π, so a bare number is ambiguous)"
+        )
+    if not isinstance(value, str):
+        raise UnitError(f"expected {_expected(d)}; got {value!r} of type {type(value).__name__}")
+    q = _quantity(value)
+    if q.dimensionless:
+        raise UnitError(
+            f"expected a frequency with its unit, such as '6.4 Hz' or '40 rad/s'; got {value!r} "
+            "with no unit (Hz and rad/s differ by 2π, so a bare number is ambiguous)"
+        )
+    if not q.check("1/[time]"):
+        raise UnitError(
+            f"expected {_expected(d)} or '40 rad/s'; got {value!r}, which is "
+            f"{q.units:~P} ({_name_of(q)})"
+        )
+    root = q.to_root_units()
+    if "radian" in {name for name, _ in root.unit_items()}:
+        return float(q.to("rad/s").magnitude)
+    return float(2.0 * math.pi * q.to("Hz").magnitude)
+
+
+def convert(value: float, from_unit: str, to_unit: str) -> float:
+    """Return `value` in `from_unit` converted to `to_unit` (both pint unit strings).
+
+    Examples
+    --------
+    >>> convert(0.01343, "m", "mm")
+    13.43
+    """
+    ureg = _registry()
+    return float(ureg.Quantity(float(value), from_unit).to(to_unit).magnitude)
+
+
+def format_quantity(value: float, unit: str, *, si: str | None = None, digits: int = 4) -> str:
+    """Return ``"13.43 mm"``: `value` with its unit, to `digits` significant figures.
+
+    Parameters
+    ----------
+    value : float
+        The number, in `si` if given, else already in `unit`.
+    unit : str
+        Display unit (pint spelling, e.g. ``"mm"``, ``"rad/s"``, ``"kPa"``); ``""``
+        for a pure number.
+    si : str, optional
+        The unit `value` is in; it is converted to `unit` first.
+    digits : int, optional
+        Significant figures; default 4.
+
+    Returns
+    -------
+    str
+        The formatted quantity, e.g. ``"39.98 rad/s"``.
+
+    Examples
+    --------
+    >>> format_quantity(0.013431, "mm", si="m")
+    '13.43 mm'
+    """
+    v = convert(value, si, unit) if si is not None else float(value)
+    text = f"{v:.{digits}g}"
+    return f"{text} {unit}" if unit else text
