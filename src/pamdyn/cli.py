@@ -242,7 +242,7 @@ def _load(case_file: Path | None, sets: list[str] | None) -> Case:
 
 def _q(value: float, unit: str) -> dict[str, Any]:
     """Return a quantity for JSON output: ``{"value": ..., "unit": ...}``."""
-    return {"value": float(value), "unit": unit}
+    return {"value": float(value), "unit": unit or "1"}
 
 
 def _case_document(case: Case) -> dict[str, Any]:
@@ -268,7 +268,7 @@ def _case_document(case: Case) -> dict[str, Any]:
             entry["from"] = given or "default"
             params[section][key] = entry
     derived = {
-        name: {"value": v, "unit": u, "description": d}
+        name: {"value": v, "unit": u or "1", "description": d}
         for name, (v, u, d) in derived_parameters(case).items()
     }
     return {
@@ -431,15 +431,22 @@ def simulate(
                 )
         messages = _unique([*case.warnings, *(str(w.message) for w in caught)])
         document = _case_document(case)
+        from pamdyn.metrics import Window, response_measures
+
+        window = Window.last_periods(sim.window_periods)
+        measured = response_measures(result, window=window)
         x = result.x
         summary = {
             "equation": result.equation,
             "initial": result.initial,
             "samples": int(result.t.size),
             "t_end": _q(float(result.t[-1]), "s"),
-            "x_min": _q(float(x.min()), "m"),
-            "x_max": _q(float(x.max()), "m"),
-            "x_end": _q(float(x[-1]), "m"),
+            "window": window.describe(),
+            "mean": _q(float(measured.mean), "m"),
+            "amplitude": _q(float(measured.amplitude), "m"),
+            "peak_to_peak": _q(float(measured.peak_to_peak), "m"),
+            "maximum": _q(float(measured.maximum), "m"),
+            "minimum": _q(float(measured.minimum), "m"),
             "status": result.status,
             "message": result.message,
         }
@@ -496,8 +503,9 @@ def _print_simulate_summary(summary: dict[str, Any], files: list[Path]) -> None:
     lines = [
         f"time response of {summary['equation']}, {summary['samples']} samples to "
         f"t = {format_quantity(summary['t_end']['value'], 's')}",
-        f"  x over the run: min {mm(summary['x_min'])}, max {mm(summary['x_max'])}, "
-        f"end {mm(summary['x_end'])}",
+        f"  over {summary['window']}: mean {mm(summary['mean'])}, "
+        f"amplitude {mm(summary['amplitude'])} "
+        f"(min {mm(summary['minimum'])}, max {mm(summary['maximum'])})",
         *(f"  wrote {f}" for f in files),
     ]
     for line in lines:

@@ -157,6 +157,12 @@ SCHEMA: dict[str, dict[str, Key]] = {
             help="'eq7' (canonical Eq. 7) or 'eq3' (dimensional Eq. 3)",
             choices=("eq7", "eq3"),
         ),
+        "window_periods": Key(
+            "dimensionless",
+            20,
+            "positive",
+            "mean and amplitude are taken over the last N excitation periods",
+        ),
         "rtol": Key(
             "dimensionless", DEFAULT_RTOL, "positive", "relative tolerance of the integrator"
         ),
@@ -189,6 +195,9 @@ class SimulationOptions:
         Output samples per excitation period.
     equation : {"eq7", "eq3"}
         Integrate the canonical Eq. (7) or the dimensional Eq. (3).
+    window_periods : float
+        The mean and amplitude are measured over the last `window_periods`
+        excitation periods (see `pamdyn.metrics.Window`).
     rtol : float
         Relative tolerance of the integrator.
     """
@@ -198,6 +207,7 @@ class SimulationOptions:
     initial: InitialState
     samples_per_period: int
     equation: Literal["eq7", "eq3"]
+    window_periods: float
     rtol: float
 
 
@@ -501,12 +511,26 @@ def _build(
     for text in osc.validity_warnings():
         if text not in caught:
             caught.append(text)
+    run = simv.get("periods")
+    if run is None:
+        run = simv["duration"] / float(pressure.period)
+    if simv["window_periods"] > run * (1 + 1e-12):
+        if "simulation.window_periods" not in given:  # the default window: the whole run
+            simv["window_periods"] = run
+        else:
+            raise CaseError(
+                given.get("simulation.window_periods", source),
+                "simulation.window_periods",
+                f"must not exceed the length of the run ({run:g} excitation periods); "
+                f"got {simv['window_periods']!r}",
+            )
     sim = SimulationOptions(
         periods=simv.get("periods"),
         duration=simv.get("duration"),
         initial=simv["initial"],
         samples_per_period=simv["samples_per_period"],
         equation=simv["equation"],
+        window_periods=simv["window_periods"],
         rtol=simv["rtol"],
     )
     return Case(

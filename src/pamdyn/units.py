@@ -239,22 +239,41 @@ def parse_angular_frequency(value: object) -> float:
             f"expected {_expected(d)} or '40 rad/s'; got {value!r}, which is "
             f"{q.units:~P} ({_name_of(q)})"
         )
-    root = q.to_root_units()
-    if "radian" in {name for name, _ in root.unit_items()}:
+    if _has_angle(q.units):
         return float(q.to("rad/s").magnitude)
     return float(2.0 * math.pi * q.to("Hz").magnitude)
+
+
+def _has_angle(unit: Any) -> bool:
+    ureg = _registry()
+    root = ureg.Quantity(1.0, unit).to_root_units()
+    return "radian" in {name for name, _ in root.unit_items()}
 
 
 def convert(value: float, from_unit: str, to_unit: str) -> float:
     """Return `value` in `from_unit` converted to `to_unit` (both pint unit strings).
 
+    Conversions between angular frequencies (rad/s, rpm) and cycle frequencies
+    (Hz, 1/s) include the factor 2π, which pint alone leaves out.
+
     Examples
     --------
     >>> convert(0.01343, "m", "mm")
     13.43
+    >>> round(convert(40.0, "rad/s", "Hz"), 4)
+    6.3662
     """
     ureg = _registry()
-    return float(ureg.Quantity(float(value), from_unit).to(to_unit).magnitude)
+    q = ureg.Quantity(float(value), from_unit)
+    target = ureg.Unit(to_unit)
+    if q.check("1/[time]") and ureg.Quantity(1.0, target).check("1/[time]"):
+        angular = (
+            q.to("rad/s").magnitude if _has_angle(q.units) else 2 * math.pi * q.to("Hz").magnitude
+        )
+        if _has_angle(target):
+            return float(ureg.Quantity(angular, "rad/s").to(target).magnitude)
+        return float(ureg.Quantity(angular / (2 * math.pi), "Hz").to(target).magnitude)
+    return float(q.to(target).magnitude)
 
 
 def format_quantity(value: float, unit: str, *, si: str | None = None, digits: int = 4) -> str:
