@@ -28,7 +28,7 @@ from pamdyn.config import (
     parse_override,
     resolve_case,
 )
-from tests.paper_values import TABLE2
+from paper_values import TABLE2
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "case.toml"
 
