@@ -23,6 +23,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, NoReturn, TypeVar
 
+import numpy as np
 import typer
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -390,91 +391,151 @@ def simulate(
     quiet: QuietOpt = False,
     debug: DebugOpt = False,
 ) -> None:
-    """Time response: integrate the equation of motion with the [simulation] options.
+    """Time response: integrate the equation of motion, with its multiple-scales partner.
 
     Integrates the canonical Eq. (7) (or the dimensional Eq. (3) with
-    simulation.equation = 'eq3') and writes time_response.csv (t [s], x [m],
-    v [m/s]), time_response.json (case, derived values, summary) and the time
-    response with its phase portrait, time_response.png.
+    simulation.equation = 'eq3') from the [simulation] options, and by default
+    the first-order multiple-scales response of the nearest resonance
+    (simulation.mms = 'auto' | 'simple' | 'principal' | 'none').  Writes
+    time_response.csv (t [s], tau [1], x [m], v [m/s], and x_mms, v_mms),
+    time_response.json (the resolved case, derived values, mean and amplitude
+    over the last simulation.window_periods periods) and the time response with
+    its phase portrait (time_response.png and/or .svg).
     """
     with _handled(debug):
         formats = _formats(fmt)
         case = _load(case_file, set_)
         outdir = _out_dir(out)
-        from pamdyn.simulate import simulate as simulate_eq7
-        from pamdyn.simulate import simulate_physical
-
         sim = case.simulation
-        with _record_warnings() as caught, _progress("integrating", quiet):
+        with _record_warnings() as caught, _progress("integrating the time response", quiet):
             warnings.simplefilter("always")
-            if sim.equation == "eq3":
-                result = simulate_physical(
-                    case.system,
-                    case.pressure,
-                    t_end=sim.duration,
-                    periods=sim.periods,
-                    samples_per_period=sim.samples_per_period,
-                    initial=sim.initial,
-                    rtol=sim.rtol,
-                    eps=case.values["system"]["eps"],
-                )
-            else:
-                osc = case.oscillator()
-                tau_end = None if sim.duration is None else float(osc.to_tau(sim.duration))
-                result = simulate_eq7(
-                    osc,
-                    tau_end=tau_end,
-                    periods=sim.periods,
-                    samples_per_period=sim.samples_per_period,
-                    initial=sim.initial,
-                    rtol=sim.rtol,
-                )
+            result = _integrate(case)
+            mms = _mms(case, result) if sim.mms is not None else None
         messages = _unique([*case.warnings, *(str(w.message) for w in caught)])
         document = _case_document(case)
-        from pamdyn.metrics import Window, response_measures
-
-        window = Window.last_periods(sim.window_periods)
-        measured = response_measures(result, window=window)
-        x = result.x
-        summary = {
-            "equation": result.equation,
-            "initial": result.initial,
-            "samples": int(result.t.size),
-            "t_end": _q(float(result.t[-1]), "s"),
-            "window": window.describe(),
-            "mean": _q(float(measured.mean), "m"),
-            "amplitude": _q(float(measured.amplitude), "m"),
-            "peak_to_peak": _q(float(measured.peak_to_peak), "m"),
-            "maximum": _q(float(measured.maximum), "m"),
-            "minimum": _q(float(measured.minimum), "m"),
-            "status": result.status,
-            "message": result.message,
-        }
         document["analysis"] = "simulate"
-        document["summary"] = summary
+        document["summary"] = {"numerical": _time_summary(result, case)}
+        if mms is not None:
+            document["summary"]["mms"] = _time_summary(mms, case)
         document["warnings"] = messages
         from pamdyn import io
 
+        columns: dict[str, Any] = {
+            "t [s]": result.t,
+            "tau [1]": result.tau,
+            "x [m]": result.x,
+            "v [m/s]": result.v,
+        }
+        if mms is not None:
+            columns |= {"x_mms [m]": mms.x, "v_mms [m/s]": mms.v}
         files = [
             io.write_csv(
                 outdir / "time_response.csv",
-                {"t [s]": result.t, "tau [1]": result.tau, "x [m]": x, "v [m/s]": result.v},
-                comments=[f"pamdyn simulate: {result.equation}, case {case.source}"],
+                columns,
+                comments=[
+                    f"pamdyn simulate: numerical {result.equation}"
+                    + (f", first-order MMS ({sim.mms} resonance)" if mms is not None else "")
+                    + f"; case {case.source}"
+                    + "".join(f"; --set {o}" for o in set_ or ())
+                ],
             )
         ]
         if not no_plot:
-            files += _time_figure(result, outdir / "time_response", formats, case)
+            files += _time_figure(result, mms, outdir / "time_response", formats, case, set_)
+        files.append(outdir / "time_response.json")
         document["files"] = [str(f) for f in files]
-        files.append(io.write_json(outdir / "time_response.json", document))
-        document["files"] = [str(f) for f in files]
+        io.write_json(outdir / "time_response.json", document)
         if json_:
             _print_json(document)
         elif not quiet:
-            _print_simulate_summary(summary, files)
+            _print_time_summary(document["summary"], files)
         _report_warnings(messages, quiet)
 
 
-def _time_figure(result: Any, stem: Path, formats: tuple[str, ...], case: Case) -> list[Path]:
+def _integrate(case: Case) -> Any:
+    """Call `pamdyn.simulate.simulate` (Eq. 7) or `simulate_physical` (Eq. 3)."""
+    from pamdyn.simulate import simulate as simulate_eq7
+    from pamdyn.simulate import simulate_physical
+
+    sim = case.simulation
+    if sim.equation == "eq3":
+        return simulate_physical(
+            case.system,
+            case.pressure,
+            t_end=sim.duration,
+            periods=sim.periods,
+            samples_per_period=sim.samples_per_period,
+            initial=sim.initial,
+            rtol=sim.rtol,
+            eps=case.values["system"]["eps"],
+        )
+    osc = case.oscillator()
+    tau_end = None if sim.duration is None else float(osc.to_tau(sim.duration))
+    return simulate_eq7(
+        osc,
+        tau_end=tau_end,
+        periods=sim.periods,
+        samples_per_period=sim.samples_per_period,
+        initial=sim.initial,
+        rtol=sim.rtol,
+    )
+
+
+def _mms(case: Case, result: Any) -> Any:
+    """Call `pamdyn.mms.response.mms_response` on the numerical run's τ samples."""
+    from pamdyn.mms.response import mms_response
+
+    sim = case.simulation
+    assert sim.mms is not None
+    return mms_response(
+        case.oscillator(),
+        sim.mms,
+        variant=sim.mms_variant,
+        tau=result.tau,
+        initial=sim.initial,
+    )
+
+
+def _time_summary(response: Any, case: Case) -> dict[str, Any]:
+    """Mean and amplitude of a response over the window (`pamdyn.metrics.measures`)."""
+    from pamdyn.metrics import Window, measures
+
+    window = Window.last_periods(case.simulation.window_periods)
+    m = measures(response.x, response.t, window=window, period=float(case.pressure.period))
+    out: dict[str, Any] = {
+        "method": (
+            f"numerical {response.equation}"
+            if hasattr(response, "equation")
+            else f"first-order MMS, {response.resonance} resonance ({response.variant})"
+        ),
+        "initial": response.initial,
+        "samples": int(np.size(response.t)),
+        "t_end": _q(float(response.t[-1]), "s"),
+        "window": window.describe(),
+        "mean": _q(float(m.mean), "m"),
+        "amplitude": _q(float(m.amplitude), "m"),
+        "peak_to_peak": _q(float(m.peak_to_peak), "m"),
+        "maximum": _q(float(m.maximum), "m"),
+        "minimum": _q(float(m.minimum), "m"),
+    }
+    if hasattr(response, "status"):
+        out |= {"status": response.status, "message": response.message}
+    return out
+
+
+def _figure_title(case: Case, sets: list[str] | None) -> str:
+    title = case.title or case.source
+    return title + "".join(f"; {o}" for o in sets or ())
+
+
+def _time_figure(
+    result: Any,
+    mms: Any,
+    stem: Path,
+    formats: tuple[str, ...],
+    case: Case,
+    sets: list[str] | None,
+) -> list[Path]:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -483,33 +544,40 @@ def _time_figure(result: Any, stem: Path, formats: tuple[str, ...], case: Case) 
     from pamdyn import io
     from pamdyn.plotting.time import plot_phase_portrait, plot_time_response
 
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4), layout="constrained")
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
     try:
-        plot_time_response(result, ax=ax1, label=f"numerical, {result.equation}")
-        plot_phase_portrait(result, ax=ax2, label=f"numerical, {result.equation}")
+        label = f"numerical, {result.equation}"
+        plot_time_response(result, ax=ax1, label=label, lw=1.0)
+        plot_phase_portrait(result, ax=ax2, label=label, lw=0.8)
+        if mms is not None:
+            mlabel = f"MMS, {mms.resonance} resonance"
+            plot_time_response(mms, ax=ax1, label=mlabel, lw=1.0, ls="--")
+            plot_phase_portrait(mms, ax=ax2, label=mlabel, lw=0.8, ls="--")
+        t_end = float(result.t[-1])
+        start = max(0.0, t_end - case.simulation.window_periods * float(case.pressure.period))
+        ax1.axvspan(start, t_end, color="0.9", zorder=0, label="measurement window")
         ax1.legend(loc="best", fontsize="small")
-        fig.suptitle(case.title or case.source, fontsize="medium")
+        fig.suptitle(_figure_title(case, sets), fontsize="medium")
         return [io.write_figure(stem.with_suffix(f".{f}"), fig, dpi=150) for f in formats]
     finally:
         plt.close(fig)
 
 
-def _print_simulate_summary(summary: dict[str, Any], files: list[Path]) -> None:
+def _print_time_summary(summary: dict[str, Any], files: list[Path]) -> None:
     from pamdyn.units import format_quantity
 
     def mm(entry: dict[str, Any]) -> str:
         return format_quantity(entry["value"], "mm", si="m")
 
-    lines = [
-        f"time response of {summary['equation']}, {summary['samples']} samples to "
-        f"t = {format_quantity(summary['t_end']['value'], 's')}",
-        f"  over {summary['window']}: mean {mm(summary['mean'])}, "
-        f"amplitude {mm(summary['amplitude'])} "
-        f"(min {mm(summary['minimum'])}, max {mm(summary['maximum'])})",
-        *(f"  wrote {f}" for f in files),
-    ]
-    for line in lines:
-        typer.echo(line)
+    for part in summary.values():
+        typer.echo(
+            f"{part['method']}: {part['samples']} samples to "
+            f"t = {format_quantity(part['t_end']['value'], 's')}; over {part['window']}: "
+            f"mean {mm(part['mean'])}, amplitude {mm(part['amplitude'])} "
+            f"(min {mm(part['minimum'])}, max {mm(part['maximum'])})"
+        )
+    for f in files:
+        typer.echo(f"  wrote {f}")
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -42,6 +42,7 @@ from pamdyn.system import (
 )
 
 __all__ = [
+    "MMS_AUTO_DISTANCE",
     "SCHEMA",
     "Case",
     "CaseError",
@@ -157,6 +158,19 @@ SCHEMA: dict[str, dict[str, Key]] = {
             help="'eq7' (canonical Eq. 7) or 'eq3' (dimensional Eq. 3)",
             choices=("eq7", "eq3"),
         ),
+        "mms": Key(
+            "choice",
+            "auto",
+            help="multiple-scales overlay: 'auto' (nearest resonance), 'simple', 'principal', "
+            "'none'",
+            choices=("auto", "simple", "principal", "none"),
+        ),
+        "mms_variant": Key(
+            "choice",
+            "offset",
+            help="MMS treatment of the static offset: 'offset' or 'paper'",
+            choices=("offset", "paper"),
+        ),
         "window_periods": Key(
             "dimensionless",
             20,
@@ -178,6 +192,25 @@ EXCLUSIVE: tuple[tuple[str, str, str], ...] = (
 
 _TOP_LEVEL = {"title"}
 
+#: ``simulation.mms = "auto"`` draws the multiple-scales response of the resonance
+#: nearest to Ω (1: simple, 2: principal parametric) when Ω is within this
+#: distance of it, and none otherwise.
+MMS_AUTO_DISTANCE = 0.5
+
+
+def _mms_resonance(choice: str, Omega: float) -> Literal["simple", "principal"] | None:
+    if choice == "none":
+        return None
+    if choice == "simple":
+        return "simple"
+    if choice == "principal":
+        return "principal"
+    if abs(Omega - 1.0) <= min(abs(Omega - 2.0), MMS_AUTO_DISTANCE):
+        return "simple"
+    if abs(Omega - 2.0) <= MMS_AUTO_DISTANCE:
+        return "principal"
+    return None
+
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class SimulationOptions:
@@ -195,6 +228,13 @@ class SimulationOptions:
         Output samples per excitation period.
     equation : {"eq7", "eq3"}
         Integrate the canonical Eq. (7) or the dimensional Eq. (3).
+    mms : {"simple", "principal", None}
+        The resonance of the multiple-scales response drawn next to the
+        numerical one (None: none); ``"auto"`` in the file is resolved here to
+        the resonance nearest to Ω, or None if Ω is more than
+        `MMS_AUTO_DISTANCE` from both 1 and 2.
+    mms_variant : {"offset", "paper"}
+        Treatment of the static offset in the MMS response.
     window_periods : float
         The mean and amplitude are measured over the last `window_periods`
         excitation periods (see `pamdyn.metrics.Window`).
@@ -207,6 +247,8 @@ class SimulationOptions:
     initial: InitialState
     samples_per_period: int
     equation: Literal["eq7", "eq3"]
+    mms: Literal["simple", "principal"] | None
+    mms_variant: Literal["offset", "paper"]
     window_periods: float
     rtol: float
 
@@ -530,6 +572,8 @@ def _build(
         initial=simv["initial"],
         samples_per_period=simv["samples_per_period"],
         equation=simv["equation"],
+        mms=_mms_resonance(simv["mms"], float(osc.Omega)),
+        mms_variant=simv["mms_variant"],
         window_periods=simv["window_periods"],
         rtol=simv["rtol"],
     )
