@@ -1,0 +1,298 @@
+r"""Fixed points of the slow flows, their stability, and the frequency-response curve.
+
+Because Eq. (7) of [1]_ is linear, each first-order slow flow
+:math:`(p, q)' = M(p, q) + b` (`pamdyn.mms.slow_flow`) has a single fixed
+point :math:`z^* = -M^{-1}b` whenever :math:`\det M \ne 0`:
+
+* simple resonance: the forced response, with the closed form
+
+  .. math::
+
+      a^2 = \frac{c_1^2\left[\mu^2 + (\sigma - p_2/4)^2\right]}
+                 {4\left(\mu^2 + \sigma^2 - p_2^2/16\right)^2};
+
+* principal resonance: the trivial state :math:`a = 0`.
+
+Its stability follows from the eigenvalues of :math:`M` (the Jacobian):
+:math:`-\mu \pm \sqrt{p_2^2/16 - \sigma^2}` (simple) and
+:math:`-\mu \pm \sqrt{p_1^2/16 - \sigma^2/4}` (principal).
+
+References
+----------
+.. [1] B. Kalita and S. K. Dwivedy, Eqs. (9)-(13).
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, replace
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from pamdyn import _validate
+from pamdyn._validate import ModelValidityWarning
+from pamdyn.mms._common import FloatArray, check_variant
+from pamdyn.mms.slow_flow import SlowFlow, slow_flow
+from pamdyn.oscillator import NondimensionalOscillator
+
+__all__ = ["FixedPoints", "MMSFrequencyResponse", "fixed_points", "frequency_response_mms"]
+
+#: Relative tolerance of the stability classification: a fixed point is stable
+#: if the largest real part of the eigenvalues is below ``-STABILITY_RTOL * mu``.
+STABILITY_RTOL = 1e-9
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class FixedPoints:
+    r"""Fixed points of a first-order slow flow and their stability.
+
+    Attributes
+    ----------
+    resonance, variant : str
+        As in `slow_flow`.
+    order : int
+        Order of the approximation (1).
+    sigma : ndarray
+        Detuning :math:`\sigma`.
+    Omega : ndarray
+        Excitation frequency ratio :math:`\Omega`.
+    p, q, a, gamma : ndarray
+        Cartesian and polar fixed point (a in units of the length scale,
+        γ in rad); NaN where :math:`\det M = 0` (no isolated fixed point).
+    eigenvalues : ndarray, shape (..., 2)
+        Jacobian eigenvalues of the slow flow, per unit :math:`T_1 = \varepsilon\tau`.
+    stable : ndarray of bool
+        True where both eigenvalues have negative real part.
+    kind : {"forced", "trivial"}
+        Forced response (simple) or trivial state (principal).
+    mean : ndarray
+        Mean position of the reconstructed steady state, units of the length scale.
+    flow : SlowFlow
+        The slow flow.
+    oscillator : NondimensionalOscillator
+        Coefficients and scales.
+    """
+
+    resonance: str
+    variant: str
+    order: int
+    sigma: FloatArray
+    Omega: FloatArray
+    p: FloatArray
+    q: FloatArray
+    a: FloatArray
+    gamma: FloatArray
+    eigenvalues: FloatArray
+    stable: np.ndarray
+    kind: str
+    mean: FloatArray
+    flow: SlowFlow
+    oscillator: NondimensionalOscillator
+
+    @property
+    def amplitude_mm(self) -> FloatArray:
+        """Amplitude of :math:`x_0` in mm."""
+        return np.asarray(self.a * np.asarray(self.oscillator.length) * 1e3)
+
+    @property
+    def mean_mm(self) -> FloatArray:
+        """Mean position in mm."""
+        return np.asarray(self.mean * np.asarray(self.oscillator.length) * 1e3)
+
+    @property
+    def frequency_hz(self) -> FloatArray:
+        r"""Excitation frequency :math:`\Omega\omega_0/2\pi` in Hz."""
+        return np.asarray(self.Omega * np.asarray(self.oscillator.omega0) / (2.0 * np.pi))
+
+    @property
+    def growth_rate(self) -> FloatArray:
+        r"""Largest growth rate of perturbations in 1/s: :math:`\varepsilon\omega_0\max\mathrm{Re}\lambda`."""  # noqa: E501
+        osc = self.oscillator
+        return np.asarray(
+            np.asarray(osc.eps) * np.asarray(osc.omega0) * self.eigenvalues.real.max(axis=-1)
+        )
+
+
+def fixed_points(
+    oscillator: NondimensionalOscillator,
+    resonance: str,
+    *,
+    variant: str = "offset",
+) -> FixedPoints:
+    r"""Return the fixed point of the first-order slow flow and its stability.
+
+    Parameters
+    ----------
+    oscillator : NondimensionalOscillator
+        Eq. (7); arrays broadcast.
+    resonance : {"simple", "principal"}
+        Resonance of the slow flow, Eqs. (9)-(10) or (12)-(13).
+    variant : {"offset", "paper"}, optional
+        Treatment of the static offset.
+
+    Returns
+    -------
+    FixedPoints
+        Fixed point, Jacobian eigenvalues and stability, in nondimensional form
+        with properties in mm and Hz.
+
+    Notes
+    -----
+    First-order multiple scales: the amplitude is correct to :math:`O(\varepsilon)`
+    relative; the stability boundary :math:`\det M = 0` is the first-order
+    transition curve (`transition_frequencies`).
+
+    Examples
+    --------
+    >>> from pamdyn import NondimensionalOscillator
+    >>> osc = NondimensionalOscillator(eps=0.1, mu=0.02, p1=0.18, p2=0.0,
+    ...                                f1=0.0, f2=-0.008, Omega=1.0)
+    >>> round(float(fixed_points(osc, "simple").a), 3)   # |f2|/(2 mu)
+    0.2
+    """
+    flow = slow_flow(oscillator, resonance, variant=variant)
+    det = flow.m11 * flow.m22 - flow.m12 * flow.m21
+    with np.errstate(divide="ignore", invalid="ignore"):
+        p = np.where(det != 0, -(flow.m22 * flow.b1 - flow.m12 * flow.b2) / det, np.nan)
+        q = np.where(det != 0, -(flow.m11 * flow.b2 - flow.m21 * flow.b1) / det, np.nan)
+    ev = flow.eigenvalues
+    mu = np.broadcast_to(np.asarray(oscillator.mu), flow.sigma.shape)
+    stable = ev.real.max(axis=-1) < -STABILITY_RTOL * np.maximum(mu, 1e-300)
+    fo = flow.forcing
+    e = np.asarray(oscillator.eps)
+    if resonance == "simple":
+        mean = fo.offset + e * (fo.c0 - np.asarray(oscillator.p1) / 2.0 * q)  # Eq. (11)
+    else:
+        mean = fo.offset + e * fo.c0 + 0.0 * q  # Eq. (14)
+    return FixedPoints(
+        resonance=resonance,
+        variant=variant,
+        order=1,
+        sigma=flow.sigma,
+        Omega=np.asarray(np.broadcast_to(np.asarray(oscillator.Omega), flow.sigma.shape)),
+        p=np.asarray(p),
+        q=np.asarray(q),
+        a=np.asarray(np.hypot(p, q)),
+        gamma=np.asarray(np.arctan2(q, p)),
+        eigenvalues=ev,
+        stable=np.asarray(stable),
+        kind="forced" if resonance == "simple" else "trivial",
+        mean=np.asarray(mean),
+        flow=flow,
+        oscillator=oscillator,
+    )
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class MMSFrequencyResponse:
+    r"""First-order frequency-response curve :math:`a(\sigma)` near :math:`\Omega \approx 1`.
+
+    Attributes
+    ----------
+    Omega : ndarray, shape (n,) or (..., n)
+        Excitation frequency ratio.
+    sigma : ndarray
+        Detuning :math:`(\Omega - 1)/\varepsilon`.
+    amplitude : ndarray
+        Steady amplitude a of :math:`x_0` (units of the length scale).
+    phase : ndarray
+        Steady phase γ in rad.
+    stable : ndarray of bool
+        Stability of the steady state (slow-flow eigenvalues).
+    variant : str
+        Treatment of the static offset.
+    order : int
+        Order of the approximation (1).
+    points : FixedPoints
+        The underlying fixed points.
+    """
+
+    Omega: FloatArray
+    sigma: FloatArray
+    amplitude: FloatArray
+    phase: FloatArray
+    stable: np.ndarray
+    variant: str
+    order: int
+    points: FixedPoints
+
+    @property
+    def frequency_hz(self) -> FloatArray:
+        """Excitation frequency in Hz."""
+        return self.points.frequency_hz
+
+    @property
+    def amplitude_mm(self) -> FloatArray:
+        """Steady amplitude in mm."""
+        return self.points.amplitude_mm
+
+
+def frequency_response_mms(
+    oscillator: NondimensionalOscillator,
+    *,
+    Omega: ArrayLike | None = None,
+    variant: str = "offset",
+    n_points: int = 401,
+) -> MMSFrequencyResponse:
+    r"""Return the first-order frequency-response curve near simple resonance, Eqs. (9)-(10).
+
+    .. math::
+
+        a(\sigma) = \frac{|c_1|}{2}\,
+        \frac{\sqrt{\mu^2 + (\sigma - p_2/4)^2}}{\left|\mu^2 + \sigma^2 - p_2^2/16\right|},
+        \qquad \Omega = 1 + \varepsilon\sigma,
+
+    the forced response with the :math:`p_2` parametric term (the curve has a
+    single branch because Eq. (7) is linear; it is unstable inside the
+    transition curves, where :math:`\mu^2 + \sigma^2 < p_2^2/16`).
+
+    Parameters
+    ----------
+    oscillator : NondimensionalOscillator
+        Eq. (7) with scalar coefficients (its `Omega` is replaced).
+    Omega : array_like, shape (n,), optional
+        Frequency ratios; default ``n_points`` values over
+        :math:`|\Omega - 1| \le 15\varepsilon\max(\mu, |p_2|/4)`.
+    variant : {"offset", "paper"}, optional
+        Treatment of the static offset (:math:`c_1 = f_2 - \varepsilon p_1 f_1`
+        or :math:`f_2`).
+    n_points : int, optional
+        Number of default frequencies.
+
+    Returns
+    -------
+    MMSFrequencyResponse
+        Ω, σ, amplitude, phase and stability; ``.frequency_hz``, ``.amplitude_mm``.
+
+    Notes
+    -----
+    First-order multiple scales: valid for :math:`|\Omega-1| = O(\varepsilon)`.
+    """
+    check_variant(variant)
+    osc = oscillator
+    if osc.shape != ():
+        raise ValueError(
+            f"`oscillator` must have scalar coefficients; got shape {osc.shape}. "
+            "Call `fixed_points` for families."
+        )
+    if Omega is None:
+        n = int(_validate.positive("n_points", n_points))
+        half = 15.0 * float(osc.eps) * max(float(osc.mu), abs(float(osc.p2)) / 4.0, 1e-3)
+        W = np.linspace(1.0 - half, 1.0 + half, n)
+    else:
+        W = np.asarray(_validate.positive("Omega", Omega), dtype=np.float64).reshape(-1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ModelValidityWarning)  # osc itself was checked
+        family = replace(osc, Omega=W)
+    pts = fixed_points(family, "simple", variant=variant)
+    return MMSFrequencyResponse(
+        Omega=W,
+        sigma=pts.sigma,
+        amplitude=pts.a,
+        phase=pts.gamma,
+        stable=pts.stable,
+        variant=variant,
+        order=1,
+        points=pts,
+    )

@@ -1,0 +1,170 @@
+"""Figures for the multiple-scales results (`pamdyn.mms`); matplotlib imported when called.
+
+Every function takes ``ax=None``/``axes=None`` (new axes are made when not
+given) and returns the axes it drew on.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from pamdyn.mms import MMSFrequencyResponse, MMSResponse, TransitionCurves
+    from pamdyn.simulate import TimeResponse
+
+__all__ = ["plot_frequency_response_mms", "plot_mms_comparison", "plot_transition_curves"]
+
+
+def _pyplot() -> Any:
+    try:
+        import matplotlib.pyplot as plt
+    except ImportError as exc:  # pragma: no cover - matplotlib is a dependency
+        raise ImportError("plotting needs matplotlib: `pip install matplotlib`.") from exc
+    return plt
+
+
+def _first(arr: np.ndarray) -> np.ndarray:
+    """Return the first member of a family (the last axis is time)."""
+    a = np.asarray(arr)
+    return a.reshape(-1, a.shape[-1])[0] if a.ndim > 1 else a
+
+
+def plot_mms_comparison(
+    mms: MMSResponse,
+    numerical: TimeResponse | None = None,
+    *,
+    axes: tuple[Any, Any] | None = None,
+    mms_style: dict[str, Any] | None = None,
+    numerical_style: dict[str, Any] | None = None,
+) -> tuple[Any, Any]:
+    """Draw the MMS response next to a numerical one: time response and phase portrait.
+
+    As Figs. 3 and 4 of the paper: displacement (mm) against time (s) on the
+    first axes, velocity (mm/s) against displacement (mm) on the second.
+
+    Parameters
+    ----------
+    mms : MMSResponse
+        From `pamdyn.mms.mms_response` (the first member of a family is drawn).
+    numerical : TimeResponse, optional
+        From `pamdyn.simulate`, e.g. on the same ``tau`` grid.
+    axes : (Axes, Axes), optional
+        Where to draw; default a new figure with two panels.
+    mms_style, numerical_style : dict, optional
+        Line properties passed to ``Axes.plot``.
+
+    Returns
+    -------
+    (Axes, Axes)
+        Time-response and phase-portrait axes.
+    """
+    plt = _pyplot()
+    if axes is None:
+        _, axs = plt.subplots(1, 2, figsize=(10, 4), layout="constrained")
+        axes = (axs[0], axs[1])
+    ax_t, ax_p = axes
+    ms = {"color": "C1", "ls": "--", "lw": 1.2, "label": f"MMS ({mms.variant}, order {mms.order})"}
+    ms.update(mms_style or {})
+    ns = {"color": "C0", "lw": 1.0, "label": "numerical, Eq. (7)"}
+    ns.update(numerical_style or {})
+    if numerical is not None:
+        ax_t.plot(_first(numerical.t), _first(numerical.x) * 1e3, **ns)
+        ax_p.plot(_first(numerical.x) * 1e3, _first(numerical.v) * 1e3, **ns)
+    ax_t.plot(_first(mms.t), _first(mms.x) * 1e3, **ms)
+    ax_p.plot(_first(mms.x) * 1e3, _first(mms.v) * 1e3, **ms)
+    ax_t.set_xlabel("time t [s]")
+    ax_t.set_ylabel("displacement x [mm]")
+    ax_p.set_xlabel("displacement x [mm]")
+    ax_p.set_ylabel("velocity v [mm/s]")
+    ax_t.set_title(f"{mms.resonance} resonance")
+    ax_t.legend(loc="best", fontsize="small")
+    return ax_t, ax_p
+
+
+def plot_frequency_response_mms(
+    response: MMSFrequencyResponse, *, ax: Any = None, **style: Any
+) -> Any:
+    """Draw the first-order frequency-response curve: amplitude (mm) against frequency (Hz).
+
+    Stable parts are drawn solid, unstable parts dashed.
+
+    Parameters
+    ----------
+    response : MMSFrequencyResponse
+        From `pamdyn.mms.frequency_response_mms`.
+    ax : Axes, optional
+        Where to draw.
+    **style
+        Line properties.
+
+    Returns
+    -------
+    Axes
+    """
+    plt = _pyplot()
+    if ax is None:
+        _, ax = plt.subplots(layout="constrained")
+    f = np.asarray(response.frequency_hz).reshape(-1)
+    a = np.asarray(response.amplitude_mm).reshape(-1)
+    st = np.asarray(response.stable).reshape(-1)
+    kw = {"color": "C0", "label": f"MMS ({response.variant}, order {response.order})"}
+    kw.update(style)
+    ax.plot(f, np.where(st, a, np.nan), **kw)
+    if not np.all(st):
+        kw2 = dict(kw, ls="--", label="unstable")
+        ax.plot(f, np.where(st, np.nan, a), **kw2)
+    ax.set_xlabel("excitation frequency [Hz]")
+    ax.set_ylabel("amplitude a [mm]")
+    ax.legend(loc="best", fontsize="small")
+    return ax
+
+
+def plot_transition_curves(
+    curves: TransitionCurves,
+    parameter: np.ndarray | None = None,
+    *,
+    parameter_label: str | None = None,
+    ax: Any = None,
+    **style: Any,
+) -> Any:
+    r"""Draw transition curves: the parameter against the two bounding frequencies (Hz).
+
+    Parameters
+    ----------
+    curves : TransitionCurves
+        From `pamdyn.mms.transition_curves` for a family of oscillators.
+    parameter : array_like, optional
+        Value of the swept parameter per oscillator (e.g. :math:`P_0` in kPa);
+        default :math:`\varepsilon p_1`.
+    parameter_label : str, optional
+        Axis label with unit.
+    ax : Axes, optional
+        Where to draw.
+    **style
+        Line properties.
+
+    Returns
+    -------
+    Axes
+    """
+    plt = _pyplot()
+    if ax is None:
+        _, ax = plt.subplots(layout="constrained")
+    osc = curves.oscillator
+    if parameter is None:
+        par = np.asarray(osc.eps) * np.asarray(osc.p1)
+        parameter_label = parameter_label or r"$\varepsilon p_1$ [-]"
+    else:
+        par = np.asarray(parameter)
+    par = np.broadcast_to(par, np.shape(curves.Omega_lower)).reshape(-1)
+    kw = {"color": "C3", "label": f"{curves.resonance}, order {curves.order}"}
+    kw.update(style)
+    ax.plot(np.asarray(curves.frequency_lower_hz).reshape(-1), par, **kw)
+    kw.pop("label", None)
+    ax.plot(np.asarray(curves.frequency_upper_hz).reshape(-1), par, **kw)
+    ax.set_xlabel("excitation frequency [Hz]")
+    ax.set_ylabel(parameter_label or "parameter")
+    ax.legend(loc="best", fontsize="small")
+    return ax
