@@ -1,0 +1,225 @@
+"""Figures of a muscle calibration: the fit of Eq. (2) of [1]_, its residuals, and the response.
+
+Each function takes a result of `pamdyn.calibration` and has the form
+``plot_x(result, *, ax=None, **style) -> Axes``.  Pressures are drawn in kPa,
+displacements in mm, forces in N.
+
+References
+----------
+.. [1] B. Kalita and S. K. Dwivedy, Eq. (2) and Table 1.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from pamdyn import _validate
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
+
+    from pamdyn.calibration import MuscleFit, ResponseUncertainty
+
+__all__ = ["plot_fit_residuals", "plot_muscle_fit", "plot_response_uncertainty"]
+
+
+def _axes(ax: Axes | None) -> Axes:
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+
+    _, new = plt.subplots()
+    return new
+
+
+def _levels(fit: MuscleFit, displacements: ArrayLike | None, most: int) -> np.ndarray:
+    if displacements is not None:
+        return np.atleast_1d(np.asarray(displacements, dtype=np.float64))
+    x = fit.displacement
+    span = float(np.ptp(x)) or 1.0
+    distinct = np.unique(np.round(x / span, 6)) * span
+    if distinct.size <= most:
+        return np.asarray(distinct)
+    pick = np.unique(np.round(np.linspace(0, distinct.size - 1, most)).astype(int))
+    return np.asarray(distinct[pick])
+
+
+def plot_muscle_fit(
+    fit: MuscleFit,
+    *,
+    ax: Axes | None = None,
+    displacements: ArrayLike | None = None,
+    level: float | None = None,
+    band: Literal["mean", "prediction"] = "mean",
+    most: int = 5,
+    **style: Any,
+) -> Axes:
+    """Draw force against pressure at several displacements: data, fitted Eq. (2), band.
+
+    Parameters
+    ----------
+    fit : MuscleFit
+        The calibration (`pamdyn.calibration.fit_muscle`).
+    ax : matplotlib Axes, optional
+        Axes to draw on; new ones if None.
+    displacements : array_like, optional
+        Displacements in m at which to draw the model; default: the distinct
+        displacements of the data (at most `most` of them, evenly chosen).
+        Data points within 1 % of the displacement range of a level are drawn
+        with it.
+    level : float, optional
+        Confidence level of the band; default the fit's.
+    band : {"mean", "prediction"}
+        Band of the model force (default) or of a new measurement
+        (`MuscleFit.confidence_band`).
+    most : int, optional
+        Largest number of displacement levels drawn by default (5).
+    **style
+        Passed to the model lines (`Axes.plot`).
+
+    Returns
+    -------
+    matplotlib Axes
+        The axes drawn on.
+    """
+    _validate.choice("band", band, ("mean", "prediction"))
+    axes = _axes(ax)
+    levels = _levels(fit, displacements, int(most))
+    P = fit.pressure
+    grid = np.linspace(float(P.min()), float(P.max()), 200)
+    tol = 0.01 * (float(np.ptp(fit.displacement)) or 1.0)
+    lv = fit.level if level is None else level
+    for i, xl in enumerate(levels):
+        color = f"C{i % 10}"
+        model = fit.predict(xl, grid)
+        lo, hi = fit.confidence_band(xl, grid, level=level, kind=band)
+        axes.plot(grid / 1e3, model, color=color, label=f"x = {xl * 1e3:.4g} mm", **style)
+        axes.fill_between(grid / 1e3, lo, hi, color=color, alpha=0.2, linewidth=0)
+        near = np.abs(fit.displacement - xl) <= tol
+        if np.any(near):
+            axes.plot(
+                P[near] / 1e3, fit.force[near], "o", color=color, markersize=4, linestyle="none"
+            )
+    axes.set_xlabel("pressure P [kPa]")
+    axes.set_ylabel("muscle force F [N]")
+    what = "model force" if band == "mean" else "new measurement"
+    axes.set_title(
+        f"Eq. (2) fitted: lines, {100 * lv:g} % band of the {what}; dots: data",
+        fontsize="medium",
+    )
+    axes.legend(loc="best", fontsize="small")
+    return axes
+
+
+def plot_fit_residuals(
+    fit: MuscleFit,
+    *,
+    ax: Axes | None = None,
+    against: Literal["pressure", "displacement", "fitted"] = "pressure",
+    **style: Any,
+) -> Axes:
+    """Draw the residuals (measured - fitted force, N) with the ±t·s band.
+
+    Structure in this plot (a trend, a curve, a funnel) means Eq. (2) or the
+    constant-variance noise model does not describe the data, and the
+    intervals of the fit are then not to be trusted.
+
+    Parameters
+    ----------
+    fit : MuscleFit
+        The calibration.
+    ax : matplotlib Axes, optional
+        Axes to draw on; new ones if None.
+    against : {"pressure", "displacement", "fitted"}
+        The horizontal axis (kPa, mm or N).  Points are coloured by displacement
+        (or by pressure when drawn against displacement).
+    **style
+        Passed to `Axes.scatter`.
+
+    Returns
+    -------
+    matplotlib Axes
+        The axes drawn on.
+    """
+    _validate.choice("against", against, ("pressure", "displacement", "fitted"))
+    axes = _axes(ax)
+    horizontal = {
+        "pressure": (fit.pressure / 1e3, "pressure P [kPa]"),
+        "displacement": (fit.displacement * 1e3, "displacement x [mm]"),
+        "fitted": (fit.fitted, "fitted force [N]"),
+    }[against]
+    colour, clabel = (
+        (fit.pressure / 1e3, "pressure P [kPa]")
+        if against == "displacement"
+        else (fit.displacement * 1e3, "displacement x [mm]")
+    )
+    style.setdefault("s", 14)
+    points = axes.scatter(horizontal[0], fit.residuals, c=colour, **style)
+    half = fit.t_critical * fit.residual_std
+    axes.axhline(0.0, color="k", linewidth=0.8)
+    for sign in (-1.0, 1.0):
+        axes.axhline(sign * half, color="0.5", linestyle="--", linewidth=0.8)
+    axes.set_xlabel(horizontal[1])
+    axes.set_ylabel("residual (measured - fitted) [N]")
+    axes.set_title(
+        f"residuals; dashed: ±t·s = ±{half:.3g} N ({100 * fit.level:g} %)", fontsize="medium"
+    )
+    axes.figure.colorbar(points, ax=axes, label=clabel)
+    return axes
+
+
+def plot_response_uncertainty(
+    result: ResponseUncertainty,
+    quantity: Literal["static_offset", "amplitude", "max_abs_multiplier"] = "static_offset",
+    *,
+    ax: Axes | None = None,
+    bins: int = 40,
+    **style: Any,
+) -> Axes:
+    """Draw the histogram of one response quantity over the sampled constants.
+
+    Parameters
+    ----------
+    result : ResponseUncertainty
+        From `pamdyn.calibration.propagate_uncertainty`.
+    quantity : {"static_offset", "amplitude", "max_abs_multiplier"}
+        Which quantity (lengths in mm).
+    ax : matplotlib Axes, optional
+        Axes to draw on; new ones if None.
+    bins : int, optional
+        Histogram bins.
+    **style
+        Passed to `Axes.hist`.
+
+    Returns
+    -------
+    matplotlib Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        If the quantity was not computed (see `ResponseUncertainty.unavailable`).
+    """
+    _validate.choice("quantity", quantity, ("static_offset", "amplitude", "max_abs_multiplier"))
+    q = getattr(result, quantity)
+    if q is None:
+        raise ValueError(
+            f"`{quantity}` was not computed: {'; '.join(result.unavailable) or 'not requested'}."
+        )
+    f, unit = (1e3, "mm") if q.unit == "m" else (1.0, "")
+    axes = _axes(ax)
+    values = q.samples[np.isfinite(q.samples)] * f
+    style.setdefault("alpha", 0.7)
+    axes.hist(values, bins=int(bins), **style)
+    axes.axvline(q.nominal * f, color="k", label="at the fitted constants")
+    for v in (q.lower, q.upper):
+        axes.axvline(v * f, color="C3", linestyle="--")
+    axes.plot([], [], color="C3", linestyle="--", label=f"{100 * q.level:g} % interval")
+    axes.set_xlabel(f"{q.description}" + (f" [{unit}]" if unit else ""))
+    axes.set_ylabel("samples")
+    axes.legend(loc="best", fontsize="small")
+    return axes
