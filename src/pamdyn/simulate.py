@@ -234,7 +234,11 @@ def simulate(
         Start at rest at the mean position :math:`\varepsilon f_1 L` (default),
         at rest at the unstressed position, or at ``(x0 [m], v0 [m/s])``.
     method : str, optional
-        `solve_ivp` method; default ``"DOP853"``.
+        `solve_ivp` method; default ``"DOP853"``.  ``"monodromy"`` integrates one
+        period only (fundamental matrix and particular solution, DOP853 at
+        `rtol`) and assembles every later time from powers of the monodromy
+        matrix: exact for this linear periodic equation and much faster over long
+        spans (see `pamdyn.propagate`).
     rtol : float, optional
         Relative tolerance; default `DEFAULT_RTOL`.
     atol : float, optional
@@ -258,6 +262,19 @@ def simulate(
     >>> r.x.shape, r.success
     ((321,), True)
     """
+    if method == "monodromy":  # one period + powers of the monodromy (pamdyn.propagate)
+        from pamdyn.propagate import simulate_monodromy
+
+        return simulate_monodromy(
+            oscillator,
+            tau_end=tau_end,
+            periods=periods,
+            samples_per_period=samples_per_period,
+            initial=initial,
+            rtol=rtol,
+            atol=atol,
+            raise_on_failure=raise_on_failure,
+        )
     osc = oscillator
     shape = osc.shape
     tau_stop = _end_time(tau_end, periods, osc.period, "tau_end")

@@ -1,0 +1,402 @@
+r"""Fast long time responses of Eq. (7) of [1]_ from its one-period map.
+
+Eq. (7) is linear with :math:`T`-periodic coefficients, so with the state
+:math:`y = (x, dx/d\tau)` its flow over any time is an affine map assembled
+from one period:
+
+.. math::
+
+    y(nT + s) = \Phi(s)\,y(nT) + y_p(s),\qquad 0 \le s < T,
+
+    y((n+1)T) = M\,y(nT) + b,\qquad M = \Phi(T),\quad b = y_p(T),
+
+where :math:`\Phi` is the fundamental matrix of the homogeneous equation
+(:math:`\Phi(0) = I`) and :math:`y_p` the particular solution from rest
+(:math:`y_p(0) = 0`).  One integration over a single period gives
+:math:`\Phi(s)` and :math:`y_p(s)` at every phase that the output needs; the
+states at the period starts follow from the affine recurrence (powers of the
+monodromy matrix :math:`M`).  This is exact for the linear periodic system —
+no approximation beyond the one-period integration — and the cost no longer
+grows with the length of the span except for a 2x2 recurrence per period.
+
+References
+----------
+.. [1] B. Kalita and S. K. Dwivedy, Eq. (7).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from pamdyn import _validate
+from pamdyn.oscillator import NondimensionalOscillator
+
+if TYPE_CHECKING:  # pragma: no cover
+    from pamdyn.simulate import InitialState, TimeResponse
+
+__all__ = ["PeriodMap", "period_map", "propagate", "simulate_monodromy"]
+
+_FloatArray = NDArray[np.float64]
+
+#: Default relative tolerance of the one-period integration.
+DEFAULT_RTOL = 1e-12
+#: Default absolute tolerance (units of the length scale, and dimensionless for Φ).
+DEFAULT_ATOL = 1e-15
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class PeriodMap:
+    r"""The one-period flow of Eq. (7): :math:`\Phi(s)`, :math:`y_p(s)` and :math:`M`, b.
+
+    Attributes
+    ----------
+    oscillator : NondimensionalOscillator
+        The input (all points share one period :math:`T`).
+    period : float
+        :math:`T = 2\pi/\Omega` in τ.
+    phases : ndarray, shape (m,)
+        The phases :math:`s \in [0, T]` at which the flow was stored.
+    fundamental : ndarray, shape ``shape + (m, 2, 2)``
+        :math:`\Phi(s)`, columns the solutions from (1, 0) and (0, 1).
+    particular : ndarray, shape ``shape + (m, 2)``
+        :math:`y_p(s)`, the forced solution from rest at the unstressed position.
+    monodromy : ndarray, shape ``shape + (2, 2)``
+        :math:`M = \Phi(T)`.
+    particular_end : ndarray, shape ``shape + (2,)``
+        :math:`b = y_p(T)`.
+    rtol, atol : float
+        Tolerances of the integration (`atol` in units of the length scale).
+    status : int
+        0 on success, otherwise the `solve_ivp` status.
+    message : str
+        The integrator's message.
+    """
+
+    oscillator: NondimensionalOscillator
+    period: float
+    phases: _FloatArray
+    fundamental: _FloatArray
+    particular: _FloatArray
+    monodromy: _FloatArray
+    particular_end: _FloatArray
+    rtol: float
+    atol: float
+    status: int
+    message: str
+
+    @property
+    def success(self) -> bool:
+        """True if the one-period integration succeeded."""
+        return self.status == 0
+
+
+def _single_period(osc: NondimensionalOscillator) -> float:
+    T = np.asarray(osc.period, dtype=np.float64)
+    T0 = float(T.reshape(-1)[0])
+    if T.ndim and not np.allclose(T, T0, rtol=1e-14, atol=0.0):
+        raise ValueError(
+            "`period_map` needs one excitation period for all points, but the Omega "
+            "values differ; call it once per Omega (`propagate` does this for you)."
+        )
+    return T0
+
+
+def period_map(
+    oscillator: NondimensionalOscillator,
+    phases: ArrayLike | None = None,
+    *,
+    rtol: float = DEFAULT_RTOL,
+    atol: float = DEFAULT_ATOL,
+) -> PeriodMap:
+    r"""Integrate Eq. (7) of [1]_ over one period for :math:`\Phi(s)` and :math:`y_p(s)`.
+
+    .. math::
+
+        \Phi' = \begin{pmatrix}0 & 1\\ -k(\tau) & -2\varepsilon\mu\end{pmatrix}\Phi,\quad
+        y_p' = \begin{pmatrix}0 & 1\\ -k(\tau) & -2\varepsilon\mu\end{pmatrix}y_p
+        + \begin{pmatrix}0\\ \varepsilon(f_1 + f_2\sin\Omega\tau)\end{pmatrix},
+
+    with :math:`k(\tau) = 1 + \varepsilon(p_1\sin\Omega\tau + p_2\cos 2\Omega\tau)`,
+    :math:`\Phi(0) = I`, :math:`y_p(0) = 0`; DOP853 for all points at once.
+
+    Parameters
+    ----------
+    oscillator : NondimensionalOscillator
+        Coefficients; every point must have the same Ω.
+    phases : array_like, optional
+        Phases :math:`s \in [0, T]` to store; default only 0 and T.
+    rtol, atol : float, optional
+        Integration tolerances (defaults 1e-12 and 1e-15).
+
+    Returns
+    -------
+    PeriodMap
+        The flow at `phases` (sorted, with 0 and T added), M and b.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> osc = NondimensionalOscillator(eps=0.1, mu=0.2, p1=0.5, p2=0.1, f1=1.0,
+    ...                                f2=0.5, Omega=1.3)
+    >>> pm = period_map(osc)
+    >>> bool(np.isclose(np.linalg.det(pm.monodromy), np.exp(-2 * 0.02 * pm.period)))  # Liouville
+    True
+    """
+    from scipy.integrate import solve_ivp
+
+    osc = oscillator
+    T = _single_period(osc)
+    r = float(_validate.positive("rtol", rtol))
+    a_tol = float(_validate.positive("atol", atol))
+    s = np.array([0.0, T]) if phases is None else np.asarray(phases, dtype=np.float64).ravel()
+    if np.any((s < 0.0) | (s > T * (1.0 + 1e-14))):
+        raise ValueError(
+            f"`phases` must lie in [0, T] with T = {T!r}; got {s.min()!r}..{s.max()!r}."
+        )
+    s = np.unique(np.concatenate(([0.0, T], np.clip(s, 0.0, T))))
+    shape = osc.shape
+    n = int(np.prod(shape, dtype=np.int64))
+
+    def flat(v: object) -> _FloatArray:
+        return np.broadcast_to(np.asarray(v, dtype=np.float64), shape).reshape(-1)
+
+    e = flat(osc.eps)
+    zeta2 = 2.0 * e * flat(osc.mu)
+    a = e * flat(osc.p1)
+    b = e * flat(osc.p2)
+    F0 = e * flat(osc.f1)
+    F1 = e * flat(osc.f2)
+    W = float(np.asarray(osc.Omega).reshape(-1)[0])
+
+    def rhs(tau: float, y: _FloatArray) -> _FloatArray:
+        Y = y.reshape(3, 2, n)  # (column: Phi e1, Phi e2, y_p; component x, v; point)
+        sn = np.sin(W * tau)
+        k = 1.0 + a * sn + b * np.cos(2.0 * W * tau)  # Eq. (7)
+        out = np.empty_like(Y)
+        out[:, 0] = Y[:, 1]
+        out[:, 1] = -zeta2 * Y[:, 1] - k * Y[:, 0]
+        out[2, 1] += F0 + F1 * sn  # eps (f1 + f2 sin), Eq. (7)
+        return out.reshape(-1)
+
+    y0 = np.zeros((3, 2, n))
+    y0[0, 0] = 1.0
+    y0[1, 1] = 1.0
+    sol = solve_ivp(rhs, (0.0, T), y0.reshape(-1), method="DOP853", t_eval=s, rtol=r, atol=a_tol)
+    m = sol.t.size
+    Y = sol.y.reshape(3, 2, n, m)
+    fundamental = np.moveaxis(Y[:2], (0, 1, 2, 3), (3, 2, 0, 1))  # (n, m, row, col)
+    particular = np.moveaxis(Y[2], (0, 1, 2), (2, 0, 1))  # (n, m, comp)
+    fund = fundamental.reshape((*shape, m, 2, 2))
+    part = particular.reshape((*shape, m, 2))
+    out = PeriodMap(
+        oscillator=osc,
+        period=T,
+        phases=np.asarray(sol.t),
+        fundamental=np.ascontiguousarray(fund),
+        particular=np.ascontiguousarray(part),
+        monodromy=np.ascontiguousarray(fund[..., -1, :, :]),
+        particular_end=np.ascontiguousarray(part[..., -1, :]),
+        rtol=r,
+        atol=a_tol,
+        status=int(sol.status),
+        message=str(sol.message),
+    )
+    for arr in (out.phases, out.fundamental, out.particular, out.monodromy, out.particular_end):
+        arr.setflags(write=False)
+    return out
+
+
+def _propagate_one_period_group(
+    osc: NondimensionalOscillator,
+    tau: _FloatArray,
+    y0: _FloatArray,
+    rtol: float,
+    atol: float,
+) -> tuple[_FloatArray, _FloatArray, int, str]:
+    """Propagate points sharing one period; y0 shape (n, 2); returns x, v of shape (n, J)."""
+    T = _single_period(osc)
+    nper = np.floor(tau / T).astype(np.int64)
+    s = tau - nper * T
+    # a sample at (numerically) the end of a period is the start of the next one
+    wrap = s >= T
+    nper[wrap] += 1
+    s[wrap] -= T
+    s = np.clip(s, 0.0, T)
+    phases, inv = np.unique(s, return_inverse=True)
+    pm = period_map(osc, phases, rtol=rtol, atol=atol)
+    if not pm.success:
+        nan = np.full((y0.shape[0], tau.size), np.nan)
+        return nan, nan, pm.status, pm.message
+    idx = np.searchsorted(pm.phases, phases)
+    n = y0.shape[0]
+    Phi = pm.fundamental.reshape(n, -1, 2, 2)[:, idx]
+    yp = pm.particular.reshape(n, -1, 2)[:, idx]
+    M = pm.monodromy.reshape(n, 2, 2)
+    bvec = pm.particular_end.reshape(n, 2)
+    n_max = int(nper.max()) if nper.size else 0
+    starts = np.empty((n, n_max + 1, 2))
+    starts[:, 0] = y0
+    y = y0.copy()
+    for j in range(1, n_max + 1):  # y((j+1)T) = M y(jT) + b: powers of the monodromy
+        y = np.einsum("nij,nj->ni", M, y) + bvec
+        starts[:, j] = y
+    state = np.einsum("njik,njk->nji", Phi[:, inv], starts[:, nper]) + yp[:, inv]
+    return state[..., 0], state[..., 1], 0, pm.message
+
+
+def propagate(
+    oscillator: NondimensionalOscillator,
+    tau: ArrayLike,
+    initial: tuple[ArrayLike, ArrayLike] = (0.0, 0.0),
+    *,
+    rtol: float = DEFAULT_RTOL,
+    atol: float = DEFAULT_ATOL,
+) -> tuple[_FloatArray, _FloatArray, int, str]:
+    r"""Return :math:`x(\tau)` and :math:`dx/d\tau` of Eq. (7) from the one-period map.
+
+    Parameters
+    ----------
+    oscillator : NondimensionalOscillator
+        Coefficients; arrays broadcast (points with different Ω are integrated
+        one Ω at a time).
+    tau : array_like, shape (J,)
+        Times τ >= 0 (any order, any length of span).
+    initial : (array_like, array_like), optional
+        :math:`x(0)` and :math:`dx/d\tau(0)` in units of the length scale;
+        default at rest at x = 0.  Broadcast to the oscillator's shape.
+    rtol, atol : float, optional
+        Tolerances of the one-period integration.
+
+    Returns
+    -------
+    x, v : ndarray, shape ``oscillator.shape + (J,)``
+        Displacement and velocity (nondimensional).
+    status : int
+        0 on success, else the `solve_ivp` status of a failed period map.
+    message : str
+        The integrator's message.
+
+    Notes
+    -----
+    Exact for Eq. (7) up to the one-period integration: the error at time
+    :math:`nT + s` is that of :math:`\Phi(s)`, :math:`y_p(s)` plus that of
+    :math:`M^n` and :math:`\sum_j M^j b`, which grows at most like n times the
+    one-period error (and not at all where the motion decays).
+    """
+    osc = oscillator
+    t = np.asarray(tau, dtype=np.float64).ravel()
+    if t.size and (not np.all(np.isfinite(t)) or t.min() < 0.0):
+        raise ValueError("`tau` must be finite and >= 0; got a negative or non-finite time.")
+    shape = osc.shape
+    n = int(np.prod(shape, dtype=np.int64))
+    x0 = np.broadcast_to(np.asarray(initial[0], dtype=np.float64), shape).reshape(-1)
+    v0 = np.broadcast_to(np.asarray(initial[1], dtype=np.float64), shape).reshape(-1)
+    y0 = np.stack((x0, v0), axis=-1)
+    W = np.broadcast_to(np.asarray(osc.Omega, dtype=np.float64), shape).reshape(-1)
+    x = np.empty((n, t.size))
+    v = np.empty((n, t.size))
+    status, message = 0, ""
+    for w in np.unique(W):
+        sel = np.flatnonzero(w == W)
+        sub = _subset(osc, sel)
+        xs, vs, st, msg = _propagate_one_period_group(sub, t, y0[sel], rtol, atol)
+        x[sel], v[sel] = xs, vs
+        status = status or st
+        message = message or msg
+    return x.reshape((*shape, t.size)), v.reshape((*shape, t.size)), status, message
+
+
+def _subset(osc: NondimensionalOscillator, sel: NDArray[np.intp]) -> NondimensionalOscillator:
+    """Return the oscillator restricted to flat indices `sel` (1-d fields)."""
+    shape = osc.shape
+    fields = {}
+    for name in ("eps", "mu", "p1", "p2", "f1", "f2", "Omega", "omega0", "length"):
+        arr = np.broadcast_to(np.asarray(getattr(osc, name), dtype=np.float64), shape)
+        fields[name] = arr.reshape(-1)[sel] if shape else arr.reshape(-1)[:1][sel * 0]
+    import warnings
+
+    from pamdyn._validate import ModelValidityWarning
+
+    with warnings.catch_warnings():  # the caller's oscillator already warned
+        warnings.simplefilter("ignore", ModelValidityWarning)
+        return NondimensionalOscillator(**fields)
+
+
+def simulate_monodromy(
+    oscillator: NondimensionalOscillator,
+    *,
+    tau_end: float | None = None,
+    periods: float | None = None,
+    samples_per_period: int = 64,
+    initial: InitialState = "equilibrium",
+    rtol: float = DEFAULT_RTOL,
+    atol: float = 1e-14,
+    raise_on_failure: bool = True,
+) -> TimeResponse:
+    """Time response of Eq. (7) from one period and powers of the monodromy matrix.
+
+    The same samples, initial states and result type as
+    ``pamdyn.simulate.simulate`` (which calls this for ``method="monodromy"``);
+    see `propagate` for the method.
+
+    Parameters
+    ----------
+    oscillator : NondimensionalOscillator
+        Coefficients and scales.
+    tau_end, periods, samples_per_period, initial, raise_on_failure
+        As in `pamdyn.simulate.simulate`.
+    rtol : float, optional
+        Relative tolerance of the one-period integration.
+    atol : float, optional
+        Absolute tolerance in m (scaled to the length unit).
+
+    Returns
+    -------
+    TimeResponse
+        With ``method="monodromy"``.
+    """
+    from pamdyn.simulate import (
+        TimeResponse,
+        _end_time,
+        _finish,
+        _initial_state,
+        _rescale_time,
+        _samples,
+    )
+
+    osc = oscillator
+    shape = osc.shape
+    tau_stop = _end_time(tau_end, periods, osc.period, "tau_end")
+    L = np.asarray(osc.length)
+    w0 = np.asarray(osc.omega0)
+    x_eq = np.broadcast_to(np.asarray(osc.static_offset) * L, shape).astype(np.float64)
+    label, x0_m, v0_m = _initial_state(initial, x_eq)
+    x0 = x0_m / L
+    v0 = v0_m / (L * w0)
+    n_samples = _samples(tau_stop, osc.period, samples_per_period)
+    tau = np.linspace(0.0, tau_stop, n_samples)
+    atol_nd = float(np.min(float(_validate.positive("atol", atol)) / L))
+    x, v, status, message = propagate(
+        osc, tau, (x0, v0), rtol=float(_validate.positive("rtol", rtol)), atol=atol_nd
+    )
+    return _finish(
+        TimeResponse(
+            t=_rescale_time(tau, 1.0 / w0),
+            tau=tau,
+            x=x * L[..., None],
+            v=v * (L * w0)[..., None],
+            oscillator=osc,
+            equation="Eq. (7)",
+            initial=label,
+            method="monodromy",
+            rtol=float(rtol),
+            atol=float(atol),
+            status=status,
+            message=message or "one-period map and monodromy powers",
+        ),
+        raise_on_failure,
+    )
