@@ -241,6 +241,11 @@ def _load(case_file: Path | None, sets: list[str] | None) -> Case:
     return load_case(case_file, overrides=sets or ())
 
 
+def _scalar(value: Any) -> float:
+    """Return the single element of a 0-d or one-element array as a float."""
+    return float(np.asarray(value, dtype=np.float64).reshape(-1)[0])
+
+
 def _q(value: float, unit: str) -> dict[str, Any]:
     """Return a quantity for JSON output: ``{"value": ..., "unit": ...}``."""
     return {"value": float(value), "unit": unit or "1"}
@@ -578,6 +583,167 @@ def _print_time_summary(summary: dict[str, Any], files: list[Path]) -> None:
         )
     for f in files:
         typer.echo(f"  wrote {f}")
+
+
+@app.command(
+    epilog=_examples(
+        "pamdyn steady                         # Table 1 at simple resonance",
+        "pamdyn steady case.toml --set pressure.frequency_ratio=1.5 --json",
+        "pamdyn steady --set steady.tol=1e-8 --format svg --out results",
+    ),
+)
+def steady(
+    case_file: CaseFile = None,
+    set_: SetOpt = None,
+    out: OutOpt = Path("pamdyn-out"),
+    fmt: FormatOpt = None,
+    no_plot: NoPlotOpt = False,
+    json_: JsonOpt = False,
+    quiet: QuietOpt = False,
+    debug: DebugOpt = False,
+) -> None:
+    """Exact periodic steady state of one case by harmonic balance (pamdyn.steady).
+
+    Solves for the T-periodic solution of Eq. (7) with the truncation chosen
+    automatically to the [steady] tolerance, checks the stability of the trivial
+    state by Floquet analysis (where it is unstable there is no steady state and
+    the command says so), and writes steady_state.json (mean, amplitude,
+    extremes, status, validity flags), steady_state.csv (the orbit over
+    steady.periods periods: t [s], x [m]), steady_harmonics.csv (k, amplitude
+    [m], phase [rad]) and the orbit, steady_state.png; where there is no steady
+    state only the JSON is written.
+    """
+    with _handled(debug):
+        formats = _formats(fmt)
+        case = _load(case_file, set_)
+        outdir = _out_dir(out)
+        opts = case.values["steady"]
+        from pamdyn.steady import STATUS_MESSAGES, steady_state_physical
+
+        with _record_warnings() as caught, _progress("harmonic balance", quiet):
+            warnings.simplefilter("always")
+            state = steady_state_physical(
+                case.system,
+                case.pressure,
+                eps=case.values["system"]["eps"],
+                tol=opts["tol"],
+                max_harmonics=opts["max_harmonics"],
+                linear_fraction=opts["linear_fraction"],
+            )
+        messages = _unique([*case.warnings, *(str(w.message) for w in caught)])
+        L = float(case.oscillator().length)
+        status = int(_scalar(state.status))
+        summary: dict[str, Any] = {
+            "method": "harmonic balance of Eq. (7), stability by Floquet analysis",
+            "status": status,
+            "status_message": STATUS_MESSAGES[status],
+            "message": state.message,
+            "stable": None if state.stable is None else bool(_scalar(state.stable)),
+            "max_abs_multiplier": (
+                None if state.max_abs_multiplier is None else _scalar(state.max_abs_multiplier)
+            ),
+            "frequency": _q(float(case.pressure.angular_frequency), "rad/s"),
+            "frequency_hz": _q(_scalar(state.frequency_hz), "Hz"),
+            "Omega": _q(float(case.oscillator().Omega), "1"),
+            "n_harmonics": int(_scalar(state.n_harmonics)),
+            "error_estimate": _q(_scalar(state.error_estimate), "1"),
+        }
+        for name in ("mean", "amplitude", "peak_to_peak", "maximum", "minimum"):
+            summary[name] = _q(_scalar(getattr(state, name)) * L, "m")
+        for flag in ("swing_exceeds_lmax", "negative_pressure", "beyond_linear_range"):
+            value = getattr(state, flag)
+            summary[flag] = None if value is None else bool(_scalar(value))
+        document = _case_document(case)
+        document["analysis"] = "steady"
+        document["summary"] = summary
+        document["warnings"] = messages
+        from pamdyn import io
+
+        period = float(case.pressure.period)
+        n = int(opts["samples_per_period"] * opts["periods"]) + 1
+        t = np.linspace(0.0, opts["periods"] * period, n)
+        x = np.asarray(state.displacement_mm(t)).reshape(-1) * 1e-3
+        k = np.arange(state.harmonics.shape[-1])
+        has_state = bool(np.all(np.isfinite(x)))
+        files = []
+        if has_state:
+            files += [
+                io.write_csv(
+                    outdir / "steady_state.csv",
+                    {"t [s]": t, "x [m]": x},
+                    comments=[f"pamdyn steady: {STATUS_MESSAGES[status]}; case {case.source}"],
+                ),
+                io.write_csv(
+                    outdir / "steady_harmonics.csv",
+                    {
+                        "k [1]": k,
+                        "amplitude [m]": np.asarray(state.harmonic_amplitudes).reshape(-1) * L,
+                        "phase [rad]": np.asarray(state.harmonic_phases).reshape(-1),
+                    },
+                    comments=["x = c0 + sum_k amplitude_k cos(k Omega_bar t + phase_k)"],
+                ),
+            ]
+        if not no_plot and has_state:
+            files += _steady_figure(t, x, state, outdir / "steady_state", formats, case, set_)
+        files.append(outdir / "steady_state.json")
+        document["files"] = [str(f) for f in files]
+        io.write_json(outdir / "steady_state.json", document)
+        if json_:
+            _print_json(document)
+        elif not quiet:
+            typer.echo(_steady_line(summary))
+            for f in files:
+                typer.echo(f"  wrote {f}")
+        _report_warnings(messages, quiet)
+
+
+def _steady_line(summary: dict[str, Any]) -> str:
+    from pamdyn.units import format_quantity
+
+    freq = format_quantity(summary["frequency_hz"]["value"], "Hz")
+    if summary["status"] in (1, 3):  # unstable or singular: no steady state
+        return f"no periodic steady state at {freq}: {summary['status_message']}"
+
+    def mm(name: str) -> str:
+        return format_quantity(summary[name]["value"], "mm", si="m")
+
+    return (
+        f"steady state at {freq} (Omega = {summary['Omega']['value']:.4g}): mean {mm('mean')}, "
+        f"amplitude {mm('amplitude')}, peak-to-peak {mm('peak_to_peak')} "
+        f"(min {mm('minimum')}, max {mm('maximum')}); {summary['n_harmonics']} harmonics; "
+        f"{summary['status_message']}"
+    )
+
+
+def _steady_figure(
+    t: Any,
+    x: Any,
+    state: Any,
+    stem: Path,
+    formats: tuple[str, ...],
+    case: Case,
+    sets: list[str] | None,
+) -> list[Path]:
+    import types
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pamdyn import io
+    from pamdyn.plotting.time import plot_time_response
+
+    fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
+    try:
+        orbit = types.SimpleNamespace(t=t, x=x)
+        plot_time_response(orbit, ax=ax, label="periodic steady state (harmonic balance)")
+        ax.axhline(_scalar(state.mean_mm), color="0.5", lw=0.8, ls=":", label="mean")
+        ax.legend(loc="best", fontsize="small")
+        fig.suptitle(_figure_title(case, sets), fontsize="medium")
+        return [io.write_figure(stem.with_suffix(f".{f}"), fig, dpi=150) for f in formats]
+    finally:
+        plt.close(fig)
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -98,6 +98,10 @@ class Key:
         Unit in which `case show` prints the value ("" for pure numbers).
     choices : tuple of str
         Allowed values of a ``"choice"`` key.
+    minimum : float or None
+        Smallest allowed value (inclusive), beyond `range`.
+    below : float or None
+        The value must be smaller than this (exclusive).
     """
 
     dimension: str
@@ -106,6 +110,8 @@ class Key:
     help: str = ""
     display: str = ""
     choices: tuple[str, ...] = ()
+    minimum: float | None = None
+    below: float | None = None
 
 
 #: The case-file schema: section -> key -> `Key`.  Defaults are Table 1 of [1]_
@@ -151,7 +157,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "periods": Key("dimensionless", 50, "positive", "length of the run in excitation periods"),
         "duration": Key("time", None, "positive", "length of the run in time, instead", "s"),
         "initial": Key("initial", "equilibrium", help="'equilibrium', 'rest' or {x=, v=}"),
-        "samples_per_period": Key("integer", 64, "positive", "output samples per period"),
+        "samples_per_period": Key(
+            "integer", 64, "positive", "output samples per period", minimum=4
+        ),
         "equation": Key(
             "choice",
             "eq7",
@@ -179,6 +187,28 @@ SCHEMA: dict[str, dict[str, Key]] = {
         ),
         "rtol": Key(
             "dimensionless", DEFAULT_RTOL, "positive", "relative tolerance of the integrator"
+        ),
+    },
+    "steady": {
+        "tol": Key(
+            "dimensionless",
+            1e-10,
+            "positive",
+            "relative tolerance on the mean and the amplitude",
+            below=1.0,
+        ),
+        "max_harmonics": Key(
+            "integer", 512, "positive", "largest harmonic-balance order tried", minimum=4
+        ),
+        "linear_fraction": Key(
+            "dimensionless",
+            0.1,
+            "positive",
+            "flag swings above this fraction of lmax (linear force law of Eq. 2)",
+        ),
+        "periods": Key("dimensionless", 2, "positive", "periods of the orbit written and drawn"),
+        "samples_per_period": Key(
+            "integer", 128, "positive", "samples per period of the orbit", minimum=4
         ),
     },
 }
@@ -344,6 +374,10 @@ def _check_range(source: str, dotted: str, value: float, spec: Key) -> float:
         raise CaseError(source, dotted, f"must be > 0{shown}; got {value!r}{shown}")
     if spec.range == "nonnegative" and not value >= 0:
         raise CaseError(source, dotted, f"must be >= 0{shown}; got {value!r}{shown}")
+    if spec.minimum is not None and value < spec.minimum:
+        raise CaseError(source, dotted, f"must be >= {spec.minimum:g}{shown}; got {value!r}")
+    if spec.below is not None and not value < spec.below:
+        raise CaseError(source, dotted, f"must be < {spec.below:g}{shown}; got {value!r}")
     return value
 
 

@@ -1,0 +1,403 @@
+"""End-to-end tests of the ``pamdyn`` command line (typer.testing.CliRunner).
+
+What is checked, and against what:
+
+* every command runs on small inputs and its files hold the right content: the
+  CSV equals a direct call of the Python API with the same options, the time
+  response starts at the closed-form equilibrium, the MMS overlay agrees with the
+  integration to O(ε), the dimensional Eq. (3) run agrees with Eq. (7);
+* the bad-input matrix: each kind of bad case file or flag exits with 2 and one
+  line that names the problem, without a traceback;
+* failures exit with 1 and one line (``--debug`` shows the traceback), and an
+  interrupted write leaves no half-written file under the final name.
+"""
+
+import json
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from pamdyn import NondimensionalOscillator, PAMSystem, simulate
+from pamdyn import io as pio
+from pamdyn.cli import app
+from paper_values import TABLE2
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "case.toml"
+SMALL = [
+    "--set",
+    "simulation.periods=6",
+    "--set",
+    "simulation.samples_per_period=32",
+    "--set",
+    "simulation.window_periods=2",
+]
+
+runner = CliRunner()
+
+
+def run(*args):
+    return runner.invoke(app, [str(a) for a in args])
+
+
+def read_csv(path):
+    lines = [line for line in Path(path).read_text().splitlines() if not line.startswith("#")]
+    return lines[0].split(","), np.loadtxt(lines[1:], delimiter=",", ndmin=2)
+
+
+def api_oscillator(k=12e3, ratio=1.0):
+    import dataclasses
+
+    system = dataclasses.replace(PAMSystem.from_paper(), stiffness=k)
+    p = system.tuned_pressure(mean=30e3, amplitude=7e3, frequency_ratio=ratio)
+    return NondimensionalOscillator.from_system(system, p)
+
+
+# ------------------------------------------------------------------------ help
+@pytest.mark.parametrize(
+    "args",
+    [[], ["simulate"], ["case"], ["case", "show"], ["steady"]],
+    ids=lambda a: " ".join(a) or "pamdyn",
+)
+def test_help_shows_examples(args):
+    result = run(*args, "--help")
+    assert result.exit_code == 0, result.output
+    assert "Usage: pamdyn" in result.stdout
+    if args != ["case"]:
+        assert "Examples:" in result.stdout
+
+
+def test_entry_point_runs_and_import_is_light():
+    code = (
+        "import sys, pamdyn.cli; heavy = [m for m in ('scipy', 'matplotlib', 'pint', "
+        "'xarray', 'sympy', 'numba') if m in sys.modules]; print(','.join(heavy))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == ""
+    res = subprocess.run(
+        [sys.executable, "-m", "pamdyn", "--help"], capture_output=True, text=True, check=True
+    )
+    assert "simulate" in res.stdout
+
+
+# ------------------------------------------------------------------- case show
+def test_case_show_json_equals_the_python_api():
+    result = run("case", "show", "--json")
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    osc = api_oscillator()
+    derived = doc["derived"]
+    assert derived["omega0"]["unit"] == "rad/s"
+    assert derived["omega0"]["value"] == pytest.approx(osc.omega0, rel=1e-12)
+    assert derived["omega0_hz"]["value"] == pytest.approx(osc.omega0 / (2 * np.pi), rel=1e-12)
+    assert derived["static_offset"]["value"] == pytest.approx(osc.static_offset, rel=1e-12)
+    assert derived["eps_p1"]["value"] == pytest.approx(osc.eps * osc.p1, rel=1e-12)
+    assert doc["parameters"]["system"]["stiffness"] == {
+        "value": 12000.0,
+        "unit": "N/m",
+        "from": "default",
+    }
+
+
+def test_case_show_prints_every_number_with_its_unit():
+    result = run("case", "show", EXAMPLE, "--set", "system.stiffness=8 N/mm")
+    assert result.exit_code == 0, result.output
+    out = result.stdout
+    # Python API for k = 8 N/mm: omega0 and the mean position, formatted to 4 figures
+    osc = api_oscillator(k=8e3)
+    assert f"{osc.omega0:.4g} rad/s" in out
+    assert f"{osc.omega0 / (2 * np.pi):.4g} Hz" in out
+    assert f"{osc.static_offset * 1e3:.4g} mm" in out
+    assert "8 N/mm" in out
+    assert "--set" in out
+
+
+def test_case_show_reports_validity_warnings():
+    # Table 2 case 3: P0 = 70 kPa > Pm = 30 kPa, the pressure goes negative
+    result = run("case", "show", "--set", "pressure.amplitude=70 kPa", "--json")
+    doc = json.loads(result.stdout)
+    assert any("P0 exceeds the mean pressure" in w for w in doc["warnings"])
+
+
+# -------------------------------------------------------------------- simulate
+def test_simulate_writes_the_api_time_response(tmp_path):
+    result = run(
+        "simulate", *SMALL, "--out", tmp_path, "--no-plot", "--set", "simulation.mms=none"
+    )
+    assert result.exit_code == 0, result.output
+    header, data = read_csv(tmp_path / "time_response.csv")
+    assert header == ["t [s]", "tau [1]", "x [m]", "v [m/s]"]
+    ref = simulate(api_oscillator(), periods=6, samples_per_period=32)
+    np.testing.assert_allclose(data[:, 0], ref.t, rtol=1e-15)
+    np.testing.assert_allclose(data[:, 2], ref.x, rtol=1e-15)
+    np.testing.assert_allclose(data[:, 3], ref.v, rtol=1e-15, atol=1e-18)
+    # starts at rest at the closed-form mean position (mg - d1 - d2 Pm)/(m omega0^2)
+    system = PAMSystem.from_paper()
+    p = system.tuned_pressure(mean=30e3, amplitude=7e3, frequency_ratio=1.0)
+    assert data[0, 2] == pytest.approx(system.static_equilibrium(p), rel=1e-14)
+    assert data[0, 3] == 0.0
+
+
+def test_simulate_json_summary_and_files(tmp_path):
+    result = run(
+        "simulate", *SMALL, "--out", tmp_path, "--json", "--format", "png", "--format", "svg"
+    )
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    assert doc == json.loads((tmp_path / "time_response.json").read_text())
+    num = doc["summary"]["numerical"]
+    assert num["window"] == "the last 2 excitation periods"
+    assert num["mean"]["unit"] == "m"
+    assert num["t_end"]["unit"] == "s"
+    # the response stays near the mean position over 6 periods: mean within 1 % of
+    # Table 2 case 1 (13.37 mm, simple resonance)
+    assert num["mean"]["value"] * 1e3 == pytest.approx(TABLE2[1]["simple"][0], rel=0.01)
+    # first-order MMS agrees with the integration to O(eps) of the swing
+    mms = doc["summary"]["mms"]
+    assert mms["method"].startswith("first-order MMS, simple")
+    assert (
+        abs(mms["amplitude"]["value"] - num["amplitude"]["value"])
+        < 0.1 * num["amplitude"]["value"]
+    )
+    names = sorted(Path(f).name for f in doc["files"])
+    assert names == [
+        "time_response.csv",
+        "time_response.json",
+        "time_response.png",
+        "time_response.svg",
+    ]
+    assert (tmp_path / "time_response.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "<svg" in (tmp_path / "time_response.svg").read_text()[:2000]
+    header, data = read_csv(tmp_path / "time_response.csv")
+    assert header[-2:] == ["x_mms [m]", "v_mms [m/s]"]
+    assert data[0, 4] == pytest.approx(data[0, 2], rel=1e-12)  # MMS starts where Eq. (7) does
+
+
+def test_simulate_eq3_agrees_with_eq7(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    common = [*SMALL, "--no-plot", "--quiet", "--set", "simulation.mms=none"]
+    assert run("simulate", *common, "--out", a).exit_code == 0
+    res = run("simulate", *common, "--out", b, "--set", "simulation.equation=eq3")
+    assert res.exit_code == 0, res.output
+    assert res.stdout == ""  # --quiet
+    _, d7 = read_csv(a / "time_response.csv")
+    _, d3 = read_csv(b / "time_response.csv")
+    # two independent integrations (Eq. 7 in tau, Eq. 3 in t with the exact muscle force)
+    np.testing.assert_allclose(d3[:, 2], d7[:, 2], rtol=1e-7)
+
+
+def test_copy_example_soften_the_spring_and_simulate(tmp_path):
+    # the acceptance scenario: copy examples/case.toml, change the spring to 8 N/mm
+    text = EXAMPLE.read_text()
+    assert 'stiffness = "12 N/mm"' in text
+    case = tmp_path / "case.toml"
+    case.write_text(text.replace('stiffness = "12 N/mm"', 'stiffness = "8 N/mm"'))
+    result = run("simulate", case, *SMALL, "--out", tmp_path / "out", "--json", "--no-plot")
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    assert doc["parameters"]["system"]["stiffness"]["value"] == 8000.0
+    # Table 2 case 4 (k = 8 N/mm): mean 22.86 mm at simple resonance, within 1 %
+    mean_mm = doc["summary"]["numerical"]["mean"]["value"] * 1e3
+    assert mean_mm == pytest.approx(TABLE2[4]["simple"][0], rel=0.01)
+
+
+# ------------------------------------------------------------ bad-input matrix
+BAD_INPUTS = [
+    # (id, case-file text or None, extra args, fragment the one-line message must hold)
+    ("unknown-key", '[system]\nstifness = "8 N/mm"\n', [], "did you mean 'stiffness'"),
+    ("unknown-section", "[sytem]\nmass = 6\n", [], "unknown section"),
+    ("wrong-dimension", '[system]\nstiffness = "12 kPa"\n', [], "expected a stiffness"),
+    ("not-a-number", '[system]\nmass = "heavy"\n', [], "system.mass"),
+    ("unknown-unit", '[system]\nmass = "6 stone-ish"\n', [], "system.mass"),
+    ("negative-mass", "[system]\nmass = -6\n", [], "must be > 0 kg"),
+    ("mass-as-weight", '[system]\nmass = "6 N"\n', [], "6 kg"),
+    ("bool-value", "[system]\nstiffness = true\n", [], "type bool"),
+    ("nan-value", "[pressure]\namplitude = nan\n", [], "finite"),
+    ("negative-amplitude", '[pressure]\namplitude = "-7 kPa"\n', [], "must be >= 0 Pa"),
+    ("zero-ratio", "[pressure]\nfrequency_ratio = 0\n", [], "must be > 0"),
+    ("frequency-no-unit", "[pressure]\nfrequency = 6.4\n", [], "ambiguous"),
+    ("mu-and-c", '[system]\nmu = 0.02\nc = "1 N*s/m"\n', [], "not both"),
+    ("ratio-and-freq", '[pressure]\nfrequency_ratio = 1\nfrequency = "6 Hz"\n', [], "not both"),
+    ("too-soft", '[system]\nstiffness = "1 N/mm"\n', [], "too soft"),
+    ("bad-choice", '[simulation]\nequation = "eq5"\n', [], "expected one of"),
+    ("not-integer", "[simulation]\nsamples_per_period = 6.5\n", [], "whole number"),
+    ("window-too-long", "[simulation]\nperiods = 5\nwindow_periods = 9\n", [], "exceed"),
+    ("bad-initial", '[simulation]\ninitial = "moving"\n', [], "'equilibrium', 'rest'"),
+    ("initial-key", '[simulation]\ninitial = {x = "1 mm", y = 0}\n', [], "initial.y"),
+    ("initial-dim", '[simulation]\ninitial = {x = "1 kg"}\n', [], "expected a length"),
+    ("title-type", "title = 3\n", [], "expected a string"),
+    ("top-level-key", "mass = 6\n", [], "unknown top-level key"),
+    ("invalid-toml", "[system\nmass = 6\n", [], "not valid TOML"),
+    ("set-no-equals", None, ["--set", "system.stiffness"], "section.key=value"),
+    ("set-no-section", None, ["--set", "stiffness=8 N/mm"], "section.key=value"),
+    ("set-unknown-key", None, ["--set", "system.spring=8 N/mm"], "unknown key"),
+    ("set-bad-value", None, ["--set", "system.stiffness=8 N/kPa"], "expected a stiffness"),
+    ("set-empty", None, ["--set", "system.stiffness="], "no value"),
+    ("bad-format", None, ["--format", "bmp"], "--format"),
+    ("unknown-option", None, ["--frobnicate"], "No such option"),
+]
+
+
+@pytest.mark.parametrize(
+    ("content", "extra", "fragment"),
+    [pytest.param(c, e, f, id=i) for i, c, e, f in BAD_INPUTS],
+)
+def test_bad_input_exits_2_with_a_message_naming_the_problem(tmp_path, content, extra, fragment):
+    args = ["simulate"]
+    if content is not None:
+        path = tmp_path / "case.toml"
+        path.write_text(content)
+        args.append(path)
+    result = run(*args, *extra, "--out", tmp_path / "out", "--no-plot", "--quiet")
+    assert result.exit_code == 2, result.output
+    assert fragment in result.stderr
+    assert "Traceback" not in result.output
+    if content is not None:
+        lines = result.stderr.strip().splitlines()
+        assert len(lines) == 1
+        assert lines[0].startswith("pamdyn: error: ")
+        assert str(tmp_path / "case.toml") in lines[0]
+
+
+@pytest.mark.parametrize(
+    ("kind", "fragment"),
+    [("missing", "no such case file"), ("directory", "directory"), ("binary", "UTF-8")],
+)
+def test_unusable_case_files_exit_2(tmp_path, kind, fragment):
+    path = {"missing": tmp_path / "nope.toml", "directory": tmp_path, "binary": tmp_path / "b"}[
+        kind
+    ]
+    if kind == "binary":
+        path.write_bytes(b"\xff\xfe\x00bad")
+    result = run("case", "show", path)
+    assert result.exit_code == 2
+    assert fragment in result.stderr
+
+
+def test_out_must_be_a_directory(tmp_path):
+    target = tmp_path / "file"
+    target.write_text("x")
+    result = run("simulate", "--out", target, "--quiet")
+    assert result.exit_code == 2
+    assert "not a directory" in result.stderr
+
+
+# ------------------------------------------------------------ failures, writes
+def _broken(*args, **kwargs):
+    raise RuntimeError("integration of Eq. (7) failed (status -1): step size too small")
+
+
+def test_analysis_failure_exits_1_with_one_line(tmp_path, monkeypatch):
+    # the module, not the function of the same name that pamdyn/__init__ exports
+    monkeypatch.setattr(sys.modules["pamdyn.simulate"], "simulate", _broken)
+    result = run("simulate", "--out", tmp_path, "--quiet")
+    assert result.exit_code == 1
+    assert result.stderr.strip().splitlines() == [
+        "pamdyn: error: RuntimeError: integration of Eq. (7) failed (status -1): step size too "
+        "small"
+    ]
+    debug = run("simulate", "--out", tmp_path, "--quiet", "--debug")
+    assert debug.exit_code == 1
+    assert "Traceback" in debug.stderr
+
+
+def test_interrupted_figure_write_leaves_no_partial_file(tmp_path, monkeypatch):
+    import matplotlib.figure
+
+    old = tmp_path / "time_response.png"
+    old.write_bytes(b"previous complete file")
+
+    def half_write(self, fname, **kwargs):
+        Path(fname).write_bytes(b"\x89PNG half")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", half_write)
+    result = run("simulate", *SMALL, "--out", tmp_path, "--quiet")
+    assert result.exit_code == 130
+    assert old.read_bytes() == b"previous complete file"
+    assert not list(tmp_path.glob(".*.tmp"))
+    assert not (tmp_path / "time_response.json").exists()
+
+
+def test_atomic_writers_round_trip(tmp_path):
+    pio.write_csv(tmp_path / "a.csv", {"t [s]": [0.0, 1.0], "x [m]": [1e-3, 2e-3]})
+    header, data = read_csv(tmp_path / "a.csv")
+    assert header == ["t [s]", "x [m]"]
+    np.testing.assert_array_equal(data, [[0.0, 1e-3], [1.0, 2e-3]])
+    pio.write_json(tmp_path / "a.json", {"x": np.float64(np.nan), "y": np.arange(2)})
+    assert json.loads((tmp_path / "a.json").read_text()) == {"x": None, "y": [0, 1]}
+    with pytest.raises(ValueError, match="equal lengths"):
+        pio.write_csv(tmp_path / "b.csv", {"a": [1.0], "b": [1.0, 2.0]})
+    assert not (tmp_path / "b.csv").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv", "a.json"]
+
+
+def test_cli_does_not_leak_warnings_into_python(tmp_path):
+    # validity warnings become "pamdyn: warning:" lines on stderr (pytest turns a leaked
+    # warning into an error)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        result = run(
+            "simulate",
+            *SMALL,
+            "--out",
+            tmp_path,
+            "--no-plot",
+            "--set",
+            "pressure.amplitude=70 kPa",
+        )
+    assert result.exit_code == 0, result.output
+    assert "pamdyn: warning: pressure amplitude P0 exceeds" in result.stderr
+
+
+# ---------------------------------------------------------------------- steady
+def test_steady_equals_the_python_api(tmp_path):
+    from pamdyn.steady import steady_state_physical
+
+    result = run("steady", "--set", "pressure.frequency_ratio=1.5", "--out", tmp_path, "--json")
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    s = doc["summary"]
+    system = PAMSystem.from_paper()
+    p = system.tuned_pressure(mean=30e3, amplitude=7e3, frequency_ratio=1.5)
+    ref = steady_state_physical(system, p)
+    assert s["status"] == 0
+    assert s["stable"] is True
+    assert s["mean"] == {"value": pytest.approx(float(ref.mean_mm) * 1e-3, rel=1e-12), "unit": "m"}
+    assert s["amplitude"]["value"] == pytest.approx(float(ref.amplitude_mm) * 1e-3, rel=1e-12)
+    # the orbit file and the harmonics file describe the same periodic solution
+    _, orbit = read_csv(tmp_path / "steady_state.csv")
+    _, harm = read_csv(tmp_path / "steady_harmonics.csv")
+    w = p.angular_frequency
+    x_harm = harm[0, 1] + sum(a * np.cos(k * w * orbit[:, 0] + ph) for k, a, ph in harm[1:])
+    np.testing.assert_allclose(orbit[:, 1], x_harm, rtol=1e-12)
+    # sampled at 128 points a period, the sampled extremes miss by at most 1 - cos(pi/128)
+    assert np.ptp(orbit[:, 1]) / 2 == pytest.approx(s["amplitude"]["value"], rel=3.1e-4)
+    assert (tmp_path / "steady_state.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_steady_without_pressure_swing_is_the_static_equilibrium(tmp_path):
+    # closed form at P0 = 0: x = (mg - d1 - d2 Pm)/(k + (c1 + c2 Pm + c3 Pm^2)/lmax), no swing
+    result = run("steady", "--set", "pressure.amplitude=0 kPa", "--out", tmp_path, "--json")
+    doc = json.loads(result.stdout)
+    m, g, d1, d2, Pm = 6.0, 9.80665, -100.0, 1e-3, 30e3
+    k_eff = 12e3 + (-234.25 + 1.96e-3 * Pm - 3e-9 * Pm**2) / 0.074
+    assert doc["summary"]["mean"]["value"] == pytest.approx(
+        (m * g - d1 - d2 * Pm) / k_eff, rel=1e-12
+    )
+    assert doc["summary"]["amplitude"]["value"] == pytest.approx(0.0, abs=1e-15)
+
+
+def test_steady_inside_the_principal_tongue_reports_no_steady_state(tmp_path):
+    # Omega = 2 lies in the principal instability tongue (floquet_analysis docstring example)
+    result = run("steady", "--set", "pressure.frequency_ratio=2", "--out", tmp_path)
+    assert result.exit_code == 0, result.output
+    assert "no periodic steady state" in result.stdout
+    doc = json.loads((tmp_path / "steady_state.json").read_text())
+    assert doc["summary"]["status"] == 1
+    assert doc["summary"]["mean"]["value"] is None
+    assert not (tmp_path / "steady_state.csv").exists()
