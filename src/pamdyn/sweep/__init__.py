@@ -1,0 +1,61 @@
+"""Parameter sweeps: grids and samples of physical parameters, on all cores or on Dask.
+
+A sweep is a `SweepSpec` (a `Grid`, `PointList` or `Sample` of the parameters of
+`PARAMETERS`, the outputs to compute from `OUTPUTS`, and a chunk size) run by
+`run_sweep` on an executor (`SerialExecutor`, `ProcessPoolExecutor`,
+`DaskExecutor`) into a resumable `SweepStore`, giving one labelled
+`xarray.Dataset` saved as NetCDF.  `sobol_indices` and `morris_indices` rank
+the parameters by their effect on an output (SALib).  TOML spec files are read
+by `load_sweep_spec` (units at the boundary, `pamdyn.units`).
+
+See ``docs/howto/sweeps.md``.
+"""
+
+from pamdyn.sweep.executors import (
+    DaskExecutor,
+    Executor,
+    ProcessPoolExecutor,
+    SerialExecutor,
+    make_executor,
+)
+from pamdyn.sweep.outputs import (
+    OUTPUTS,
+    STATUS_FAILED,
+    STATUS_OK,
+    STATUS_WARNING,
+    Output,
+    SweepModel,
+    Variable,
+    available_outputs,
+    evaluate_chunk,
+    register_output,
+)
+from pamdyn.sweep.runner import run_sweep
+from pamdyn.sweep.spec import PARAMETERS, Grid, Parameter, PointList, Sample, SweepSpec
+from pamdyn.sweep.store import SweepStore
+
+__all__ = [
+    "OUTPUTS",
+    "PARAMETERS",
+    "STATUS_FAILED",
+    "STATUS_OK",
+    "STATUS_WARNING",
+    "DaskExecutor",
+    "Executor",
+    "Grid",
+    "Output",
+    "Parameter",
+    "PointList",
+    "ProcessPoolExecutor",
+    "Sample",
+    "SerialExecutor",
+    "SweepModel",
+    "SweepSpec",
+    "SweepStore",
+    "Variable",
+    "available_outputs",
+    "evaluate_chunk",
+    "make_executor",
+    "register_output",
+    "run_sweep",
+]

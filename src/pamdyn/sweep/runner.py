@@ -1,0 +1,153 @@
+"""Run a sweep: chunks to an executor, results to the store, one labelled dataset out."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterator, Mapping
+from pathlib import Path
+from typing import Any
+
+from pamdyn.sweep.executors import Executor, make_executor
+from pamdyn.sweep.outputs import check_available, evaluate_chunk, get_output
+from pamdyn.sweep.spec import SweepSpec
+from pamdyn.sweep.store import SweepStore, decode_messages
+
+__all__ = ["compute_chunk", "run_sweep"]
+
+#: ``progress(points_done, points_total)``, called once at the start (with the points
+#: already done when resuming) and after every chunk.
+Progress = Callable[[int, int], None]
+
+
+def compute_chunk(payload: Mapping[str, Any]) -> dict[str, Any]:
+    """Compute one chunk (the function the executors run; pure, module level).
+
+    Parameters
+    ----------
+    payload : mapping
+        ``{"parameters": ..., "outputs": [Output, ...], "options": ...}`` as built
+        by `run_sweep` (see `pamdyn.sweep.outputs.evaluate_chunk`).
+
+    Returns
+    -------
+    dict
+        The result of `evaluate_chunk` plus ``"seconds"``, the compute time in s.
+    """
+    t0 = time.perf_counter()
+    result = evaluate_chunk(payload["parameters"], payload["outputs"], payload["options"])
+    result["seconds"] = time.perf_counter() - t0
+    return result
+
+
+def _tasks(spec: SweepSpec, todo: list[int]) -> Iterator[tuple[int, dict[str, Any]]]:
+    outputs = [get_output(name) for name in spec.outputs]
+    for index in todo:
+        yield (
+            index,
+            {
+                "parameters": spec.chunk_parameters(index),
+                "outputs": outputs,
+                "options": spec.options,
+            },
+        )
+
+
+def run_sweep(
+    spec: SweepSpec | None,
+    path: str | Path,
+    *,
+    executor: Executor | str | None = None,
+    resume: bool = False,
+    overwrite: bool = False,
+    progress: Progress | None = None,
+) -> Any:
+    """Compute a sweep chunk by chunk into `path` (NetCDF), resumably.
+
+    Parameters
+    ----------
+    spec : SweepSpec or None
+        What to compute.  None (only with ``resume=True``) takes the spec stored
+        with the interrupted sweep.
+    path : str or Path
+        The NetCDF file to write; the chunks and the log are kept in
+        ``path + ".parts/"`` (see `SweepStore`).
+    executor : Executor, str or None, optional
+        Where to compute: None or ``"serial"`` (in process, the default),
+        ``"processes"`` (all cores), ``"dask"`` (a local Dask cluster), a Dask
+        scheduler address (``"tcp://host:8786"``) or an executor instance.  An
+        executor created here from a string is closed at the end; an instance
+        passed in is left open.
+    resume : bool, optional
+        Continue the sweep already started at `path`: the chunks on disk are
+        kept and only the missing ones are computed.  The spec must be the
+        same (checked by fingerprint).  If nothing was started yet, start.
+    overwrite : bool, optional
+        Delete an existing sweep at `path` and start again.
+    progress : callable, optional
+        ``progress(points_done, points_total)``, for a progress bar with ETA.
+
+    Returns
+    -------
+    xarray.Dataset
+        The combined results, as written to `path` (see `SweepStore.combine`).
+
+    Raises
+    ------
+    FileExistsError
+        If a sweep exists at `path` and neither `resume` nor `overwrite` is set.
+    ValueError
+        If resuming with a different spec, or an output's module is missing.
+
+    Notes
+    -----
+    Each finished chunk is written to its own file atomically as soon as it
+    arrives, so killing the process loses at most the chunks in flight.  Points
+    that fail are recorded (``status``, ``message``) and the sweep carries on.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from pamdyn.sweep import Grid, SweepSpec, run_sweep
+    >>> spec = SweepSpec(design=Grid(axes={"stiffness": [8e3, 12e3]}))
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "offset.nc"
+    >>> ds = run_sweep(spec, out)
+    >>> ds["static_offset"].attrs["units"], round(float(ds["static_offset"][1]) * 1e3, 2)
+    ('m', 13.43)
+    """
+    if resume and overwrite:
+        raise ValueError("give at most one of `resume` and `overwrite`.")
+    store = SweepStore(path)
+    if spec is None:
+        if not resume:
+            raise ValueError("`spec` may be None only with resume=True.")
+        spec = store.spec()
+    check_available(spec.outputs)
+    if resume and store.exists:
+        store.check_spec(spec)
+        removed = store.clean_temporary()
+        store.log("resumed", done=len(store.done_chunks()), removed_temporary=removed)
+    else:
+        store.create(spec, overwrite=overwrite)
+    done = store.done_chunks()
+    todo = [i for i in range(spec.n_chunks) if i not in done]
+    points_done = sum(b - a for a, b in map(spec.chunk_bounds, done))
+    if progress is not None:
+        progress(points_done, spec.n_points)
+    owned = not isinstance(executor, Executor)
+    ex = make_executor(executor)
+    try:
+        if todo:
+            store.log("started", todo=len(todo), executor=repr(ex))
+            for index, result in ex.map_unordered(compute_chunk, _tasks(spec, todo)):
+                store.write_chunk(spec, index, result, seconds=result.get("seconds", 0.0))
+                a, b = spec.chunk_bounds(index)
+                points_done += b - a
+                if progress is not None:
+                    progress(points_done, spec.n_points)
+    finally:
+        if owned:
+            ex.close()
+    ds = store.combine(spec)
+    store.write_result(ds)
+    store.log("finished", path=str(store.path), failed=int(ds.attrs["n_failed"]))
+    return decode_messages(ds)

@@ -1,0 +1,466 @@
+"""Chunk-by-chunk persistence of a sweep: resumable, atomic, with a log.
+
+A sweep whose results go to ``maps.nc`` keeps its work in the directory
+``maps.nc.parts/``:
+
+``manifest.json``
+    The spec (`SweepSpec.to_dict`), its fingerprint, the number of points and
+    chunks, the pamdyn version and the creation time.
+``chunk-000012.nc``
+    The results of chunk 12 (NetCDF; see `netcdf_engine`), written to a temporary
+    file and moved into place with `os.replace`, so a chunk file is either
+    complete or absent -- an interrupted sweep never leaves half a chunk.
+``log.jsonl``
+    One JSON line per event (``created``, ``resumed``, ``written``,
+    ``finished``...), appended and flushed to disk.  It is a record for humans and
+    tests; the chunk files themselves are the source of truth for resuming.
+
+When every chunk is present the chunks are combined into ``maps.nc``, one
+labelled `xarray.Dataset` (see `SweepStore.combine`), also written atomically.
+The parts directory is kept: delete it once ``maps.nc`` exists if the space is
+needed.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import re
+import tempfile
+import time
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from pamdyn.sweep.outputs import STATUS_FAILED, STATUS_MEANINGS, get_output
+from pamdyn.sweep.spec import PARAMETERS, Grid, SweepSpec
+
+__all__ = [
+    "FORMAT",
+    "SweepStore",
+    "decode_messages",
+    "encode_messages",
+    "netcdf_engine",
+    "open_sweep",
+]
+
+#: Identifies the layout of the parts directory (stored in the manifest).
+FORMAT = "pamdyn-sweep/1"
+
+_CHUNK = re.compile(r"^chunk-(\d{6,})\.nc$")
+
+
+@contextlib.contextmanager
+def _atomic(path: Path) -> Iterator[Path]:
+    """Yield a temporary path next to `path`; on success fsync it and move it onto `path`."""
+    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        yield tmp
+        with open(tmp, "rb+") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            tmp.unlink()
+        raise
+
+
+def netcdf_engine() -> Literal["h5netcdf", "scipy"]:
+    """Return the xarray engine used to write NetCDF files.
+
+    ``"h5netcdf"`` (NetCDF-4) when h5py is installed, else ``"scipy"`` (NetCDF-3
+    64-bit offset; SciPy is always there).  Both are read back by `open_sweep`.
+    """
+    import importlib.util
+
+    return "h5netcdf" if importlib.util.find_spec("h5py") is not None else "scipy"
+
+
+def _read_engine(path: Path) -> Literal["h5netcdf", "scipy"]:
+    with open(path, "rb") as fh:
+        magic = fh.read(4)
+    return "scipy" if magic[:3] == b"CDF" else "h5netcdf"
+
+
+def encode_messages(messages: Any) -> tuple[np.ndarray, list[str]]:
+    """Return int32 codes into a table of the unique `messages` and the table (``[0] == ""``)."""
+    table = [""]
+    index = {"": 0}
+    codes = np.empty(len(messages), dtype=np.int32)
+    for i, text in enumerate(messages):
+        code = index.get(text)
+        if code is None:
+            code = index[text] = len(table)
+            table.append(str(text))
+        codes[i] = code
+    return codes, table
+
+
+def open_sweep(path: str | Path) -> Any:
+    """Open a sweep's NetCDF file as an `xarray.Dataset`, with ``message`` decoded.
+
+    On disk the per-point messages are stored compactly as ``message_code``
+    (int32) with the table of distinct messages in its ``messages`` attribute
+    (JSON list; code 0 is the empty message).  This function adds the decoded
+    ``message`` variable (str per point); plain `xarray.open_dataset` works too.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file written by `run_sweep`.
+
+    Returns
+    -------
+    xarray.Dataset
+        Loaded into memory (the file is closed).
+    """
+    import xarray as xr
+
+    p = Path(path)
+    with xr.open_dataset(p, engine=_read_engine(p)) as ds:
+        loaded = ds.load()
+    return decode_messages(loaded)
+
+
+def decode_messages(dataset: Any) -> Any:
+    """Return `dataset` with a ``message`` (str) variable decoded from ``message_code``."""
+    if "message_code" not in dataset:
+        return dataset
+    table = np.array(json.loads(dataset["message_code"].attrs["messages"]), dtype=object)
+    codes = dataset["message_code"].values
+    text = table[codes].astype(str)
+    return dataset.assign(
+        message=(
+            dataset["message_code"].dims,
+            text,
+            {"long_name": "why a point failed or is outside the model's validity"},
+        )
+    )
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("pamdyn")
+    except PackageNotFoundError:  # pragma: no cover - source checkout without install
+        return "unknown"
+
+
+@dataclass(frozen=True, slots=True)
+class SweepStore:
+    """The on-disk state of one sweep (see the module docstring for the layout).
+
+    Parameters
+    ----------
+    path : str or Path
+        The final NetCDF file; the work directory is ``path + ".parts"``.
+    """
+
+    path: Path
+
+    def __init__(self, path: str | Path) -> None:
+        object.__setattr__(self, "path", Path(path))
+
+    # ------------------------------------------------------------------ layout
+    @property
+    def parts(self) -> Path:
+        """The work directory holding the manifest, chunk files and log."""
+        return self.path.with_name(self.path.name + ".parts")
+
+    @property
+    def manifest_path(self) -> Path:
+        """The manifest file."""
+        return self.parts / "manifest.json"
+
+    @property
+    def log_path(self) -> Path:
+        """The event log (JSON lines)."""
+        return self.parts / "log.jsonl"
+
+    def chunk_path(self, index: int) -> Path:
+        """Return the file of chunk `index`."""
+        return self.parts / f"chunk-{index:06d}.nc"
+
+    @property
+    def exists(self) -> bool:
+        """True if a manifest exists (the sweep was started)."""
+        return self.manifest_path.is_file()
+
+    # ------------------------------------------------------------------ manifest
+    def create(self, spec: SweepSpec, *, overwrite: bool = False) -> None:
+        """Start a new store for `spec`.
+
+        Raises
+        ------
+        FileExistsError
+            If the store or the final file exists and `overwrite` is False.
+        """
+        if (self.exists or self.path.exists()) and not overwrite:
+            raise FileExistsError(
+                f"{self.path} (or its parts directory {self.parts}) already exists; pass "
+                "resume=True to continue that sweep, or overwrite=True to start again."
+            )
+        if self.parts.exists():
+            for f in self.parts.iterdir():
+                if f.is_file():
+                    f.unlink()
+        with contextlib.suppress(FileNotFoundError):
+            self.path.unlink()
+        self.parts.mkdir(parents=True, exist_ok=True)
+        manifest = {
+            "format": FORMAT,
+            "fingerprint": spec.fingerprint(),
+            "n_points": spec.n_points,
+            "n_chunks": spec.n_chunks,
+            "pamdyn_version": _version(),
+            "created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+            "spec": spec.to_dict(),
+        }
+        with _atomic(self.manifest_path) as tmp:
+            tmp.write_text(json.dumps(manifest, indent=1), encoding="utf-8")
+        self.log("created", n_points=spec.n_points, n_chunks=spec.n_chunks)
+
+    def manifest(self) -> dict[str, Any]:
+        """Return the manifest; raise `FileNotFoundError` if the sweep was never started."""
+        try:
+            data: dict[str, Any] = json.loads(self.manifest_path.read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise FileNotFoundError(
+                f"no sweep to resume at {self.path}: {self.manifest_path} does not exist."
+            ) from None
+        if data.get("format") != FORMAT:
+            raise ValueError(
+                f"{self.manifest_path} has format {data.get('format')!r}; expected {FORMAT!r}."
+            )
+        return data
+
+    def spec(self) -> SweepSpec:
+        """Return the spec stored in the manifest (to resume without the spec file)."""
+        return SweepSpec.from_dict(self.manifest()["spec"])
+
+    def check_spec(self, spec: SweepSpec) -> None:
+        """Raise `ValueError` unless `spec` is the spec this store was created for."""
+        stored = self.manifest()["fingerprint"]
+        if stored != spec.fingerprint():
+            raise ValueError(
+                f"the sweep at {self.path} was started with a different spec (fingerprint "
+                f"{stored[:12]} vs {spec.fingerprint()[:12]}); resume it with its own spec "
+                "(SweepStore(path).spec()) or start again with overwrite=True."
+            )
+
+    # ------------------------------------------------------------------ log
+    def log(self, event: str, **data: Any) -> None:
+        """Append one event to the log and flush it to disk."""
+        record = {"time": time.time(), "event": event, "pid": os.getpid(), **data}
+        with open(self.log_path, "a", encoding="utf-8") as fh:
+            fh.write(json.dumps(record) + "\n")
+            fh.flush()
+            os.fsync(fh.fileno())
+
+    def events(self) -> list[dict[str, Any]]:
+        """Return the logged events, oldest first."""
+        try:
+            lines = self.log_path.read_text(encoding="utf-8").splitlines()
+        except FileNotFoundError:
+            return []
+        out = []
+        for line in lines:
+            with contextlib.suppress(json.JSONDecodeError):  # a line cut by a kill
+                out.append(json.loads(line))
+        return out
+
+    # ------------------------------------------------------------------ chunks
+    def done_chunks(self) -> set[int]:
+        """Return the indices of the chunks whose file is present."""
+        if not self.parts.is_dir():
+            return set()
+        out = set()
+        for f in self.parts.iterdir():
+            m = _CHUNK.match(f.name)
+            if m:
+                out.add(int(m.group(1)))
+        return out
+
+    def clean_temporary(self) -> int:
+        """Remove temporary files left by an interrupted write; return how many."""
+        count = 0
+        if self.parts.is_dir():
+            for f in self.parts.glob(".*.tmp"):
+                with contextlib.suppress(FileNotFoundError):
+                    f.unlink()
+                    count += 1
+        return count
+
+    def write_chunk(
+        self, spec: SweepSpec, index: int, result: Mapping[str, Any], *, seconds: float = 0.0
+    ) -> None:
+        """Write the result of chunk `index` (from `evaluate_chunk`) atomically and log it."""
+        import xarray as xr
+
+        start, stop = spec.chunk_bounds(index)
+        n = stop - start
+        data: dict[str, Any] = {
+            name: ("point", np.asarray(a)) for name, a in result["values"].items()
+        }
+        data["status"] = ("point", np.asarray(result["status"], dtype=np.int8))
+        codes, table = encode_messages(result["message"])
+        data["message_code"] = ("point", codes, {"messages": json.dumps(table)})
+        ds = xr.Dataset(
+            data,
+            coords={"point": np.arange(start, stop, dtype=np.int32)},
+            attrs={
+                "chunk": index,
+                "warnings": json.dumps(list(result.get("warnings", []))),
+            },
+        )
+        if ds.sizes["point"] != n:  # pragma: no cover - guarded by evaluate_chunk
+            raise ValueError(f"chunk {index} has {ds.sizes['point']} points; expected {n}.")
+        with _atomic(self.chunk_path(index)) as tmp:
+            ds.to_netcdf(tmp, engine=netcdf_engine())
+        n_failed = int(np.count_nonzero(np.asarray(result["status"]) == STATUS_FAILED))
+        self.log("written", chunk=index, points=n, failed=n_failed, seconds=round(seconds, 6))
+
+    def read_chunk(self, index: int) -> Any:
+        """Return chunk `index` as a loaded `xarray.Dataset`."""
+        import xarray as xr
+
+        path = self.chunk_path(index)
+        with xr.open_dataset(path, engine=_read_engine(path)) as ds:
+            return ds.load()
+
+    # ------------------------------------------------------------------ combining
+    def combine(self, spec: SweepSpec) -> Any:
+        """Combine all chunk files into one labelled `xarray.Dataset`.
+
+        The dataset has one dimension per `Grid` axis (or ``point`` for lists and
+        samples), the varied parameters as coordinates and the constant ones as
+        scalar coordinates -- all with a ``units`` attribute -- one variable per
+        output variable (``units``, ``long_name``), ``status`` (int8, see the
+        ``status_meanings`` attribute) and ``message`` (str) per point, and the
+        full spec (JSON), its fingerprint and the pamdyn version as attributes.
+
+        Raises
+        ------
+        RuntimeError
+            If a chunk is missing.
+        """
+        import xarray as xr
+
+        missing = sorted(set(range(spec.n_chunks)) - self.done_chunks())
+        if missing:
+            raise RuntimeError(
+                f"{len(missing)} of {spec.n_chunks} chunks are not computed yet (first: "
+                f"{missing[0]}); resume the sweep to finish them."
+            )
+        parts = [self.read_chunk(i) for i in range(spec.n_chunks)]
+        names = [v.name for o in spec.outputs for v in get_output(o).variables]
+        flat = {
+            name: np.concatenate([p[name].values for p in parts]) for name in (*names, "status")
+        }
+        table: list[str] = [""]
+        where = {"": 0}
+        codes = []
+        for p in parts:  # merge the chunks' message tables into one
+            local = json.loads(p["message_code"].attrs["messages"])
+            remap = np.empty(len(local), dtype=np.int32)
+            for j, text in enumerate(local):
+                if text not in where:
+                    where[text] = len(table)
+                    table.append(text)
+                remap[j] = where[text]
+            codes.append(remap[p["message_code"].values])
+        flat["message_code"] = np.concatenate(codes)
+        warn: list[str] = []
+        for p in parts:
+            for w in json.loads(p.attrs.get("warnings", "[]")):
+                if w not in warn:
+                    warn.append(w)
+        design = spec.design
+        dims = design.dims
+        shape = design.shape
+
+        def shaped(a: np.ndarray) -> tuple[tuple[str, ...], np.ndarray]:
+            return dims, np.asarray(a).reshape(shape)
+
+        data_vars: dict[str, Any] = {}
+        for out_name in spec.outputs:
+            for var in get_output(out_name).variables:
+                data_vars[var.name] = xr.Variable(
+                    *shaped(flat[var.name]),
+                    attrs={"units": var.units, "long_name": var.long_name, "output": out_name},
+                )
+        data_vars["status"] = xr.Variable(
+            *shaped(flat["status"].astype(np.int8)),
+            attrs={
+                "long_name": "per-point status",
+                "units": "1",
+                "flag_values": np.array(sorted(STATUS_MEANINGS), dtype=np.int8),
+                "flag_meanings": " ".join(
+                    STATUS_MEANINGS[k].split(" ")[0].strip(",") for k in sorted(STATUS_MEANINGS)
+                ),
+                "status_meanings": json.dumps({str(k): v for k, v in STATUS_MEANINGS.items()}),
+            },
+        )
+        data_vars["message_code"] = xr.Variable(
+            *shaped(flat["message_code"]),
+            attrs={
+                "long_name": "index into the `messages` attribute: why a point failed or is "
+                "outside the model's validity (0: no message); pamdyn.sweep.open_sweep decodes "
+                "it into `message`",
+                "units": "1",
+                "messages": json.dumps(table),
+            },
+        )
+        coords: dict[str, Any] = {}
+
+        def attrs_of(name: str) -> dict[str, str]:
+            p = PARAMETERS[name]
+            return {"units": p.units, "long_name": p.long_name}
+
+        if isinstance(design, Grid):
+            for name, axis in design.axes.items():
+                coords[name] = xr.Variable(name, np.asarray(axis), attrs=attrs_of(name))
+        else:
+            coords["point"] = xr.Variable(
+                "point", np.arange(spec.n_points, dtype=np.int32), attrs={"units": "1"}
+            )
+            for name, values in design.values(0, spec.n_points).items():
+                coords[name] = xr.Variable("point", values, attrs=attrs_of(name))
+        for name, value in spec.constants().items():
+            coords[name] = xr.Variable((), value, attrs=attrs_of(name))
+        manifest = self.manifest()
+        n_failed = int(np.count_nonzero(flat["status"] == STATUS_FAILED))
+        ds = xr.Dataset(
+            data_vars,
+            coords=coords,
+            attrs={
+                "title": spec.title or "pamdyn parameter sweep",
+                "source": f"pamdyn {manifest['pamdyn_version']} (pamdyn.sweep)",
+                "created": manifest["created"],
+                "outputs": " ".join(spec.outputs),
+                "output_options": json.dumps(
+                    {o: get_output(o).options(spec.options.get(o)) for o in spec.outputs}
+                ),
+                "spec": json.dumps(spec.to_dict()),
+                "spec_fingerprint": spec.fingerprint(),
+                "n_points": spec.n_points,
+                "n_failed": n_failed,
+                "warnings": json.dumps(warn),
+                "references": "B. Kalita and S. K. Dwivedy, Eqs. (1)-(7)",
+            },
+        )
+        return ds
+
+    def write_result(self, dataset: Any) -> Path:
+        """Write the combined dataset to `path` atomically (NetCDF-4, h5netcdf)."""
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        with _atomic(self.path) as tmp:
+            dataset.to_netcdf(tmp, engine=netcdf_engine())
+        return self.path
