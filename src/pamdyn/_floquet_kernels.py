@@ -1,0 +1,253 @@
+r"""Numba kernels for the Floquet analysis of Hill's equation (imported lazily).
+
+The kernels integrate the undamped Hill equation
+
+.. math::
+
+    y'' + w(\tau)\,y = 0,\qquad
+    w(\tau) = w_0 + \beta_1\sin\Omega\tau + \beta_2\cos 2\Omega\tau,
+
+with the sixth-order Magnus method of Blanes, Casas & Ros (three Gauss-Legendre
+nodes per step) and the exact exponential of the traceless 2x2 Magnus exponent,
+so every step matrix has determinant 1 to rounding.  They are the compiled twins
+of the numpy functions in `pamdyn.floquet` (same nodes, same formulas, same
+number of steps), which test them.
+
+Points arrive as flat arrays sorted so that points with the same number of steps
+are contiguous, and cut into chunks (``starts``) that never mix step counts.  In
+a chunk, all points share the step nodes in units of the period, so the cosine
+and sine tables are computed once per step for the whole chunk; the inner loop
+runs over the points of the chunk (structure of arrays) and vectorises.  Chunks
+run in parallel (``prange``).
+
+This module is private: use `pamdyn.floquet`.  It imports numba at load, so
+`pamdyn.floquet` imports it only inside functions.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+#: Gauss-Legendre nodes of the sixth-order Magnus step (fractions of the step).
+_C1 = 0.5 - math.sqrt(15.0) / 10.0
+_C3 = 0.5 + math.sqrt(15.0) / 10.0
+_S15 = math.sqrt(15.0)
+_K1 = _S15 / 36.0
+_K2 = 1.0 / 180.0
+_K3 = 1.0 / 54.0
+_K4 = 1.0 / 2160.0
+_K5 = 1.0 / 18.0
+_K6 = 1.0 / 648.0
+
+# Horner coefficients of C(d) = sum d^k/(2k)! (cos/cosh) and S(d) = sum d^k/(2k+1)!
+# (sinc/sinhc), k = 0..8: exact to rounding for |d| <= 0.25 (first neglected
+# term 0.25^9/18! < 1e-21).  pamdyn.floquet guarantees |d| <= 0.25 via the step size.
+_CC = tuple(1.0 / math.factorial(2 * k) for k in range(9))
+_SC = tuple(1.0 / math.factorial(2 * k + 1) for k in range(9))
+
+
+@nb.njit(inline="always", cache=True, fastmath={"contract"}, error_model="numpy")
+def _step(
+    w1: float, w2: float, w3: float, h: float
+) -> tuple[float, float, float, float]:  # pragma: no cover - compiled
+    """Return the sixth-order Magnus step matrix exp(Omega6) for y'' + w y = 0."""
+    d = w3 - w1
+    s = w1 + w3
+    m = w2
+    h2 = h * h
+    a = _K1 * h2 * d * (1.0 + h2 * (s + 10.0 * m) * _K2)
+    b = h * (1.0 + h2 * (s - 2.0 * m) * _K3 + h2 * h2 * d * d * _K4)
+    c = -h * (
+        (5.0 * s + 8.0 * m) * _K5
+        - h2 * (2.0 * s * s - 9.0 * d * d + 4.0 * m * s - 16.0 * m * m) * _K6
+        + h2 * h2 * m * d * d * _K4
+    )
+    dd = a * a + b * c  # exponent squared = dd * I
+    C = _CC[8]
+    S = _SC[8]
+    C = C * dd + _CC[7]
+    S = S * dd + _SC[7]
+    C = C * dd + _CC[6]
+    S = S * dd + _SC[6]
+    C = C * dd + _CC[5]
+    S = S * dd + _SC[5]
+    C = C * dd + _CC[4]
+    S = S * dd + _SC[4]
+    C = C * dd + _CC[3]
+    S = S * dd + _SC[3]
+    C = C * dd + _CC[2]
+    S = S * dd + _SC[2]
+    C = C * dd + _CC[1]
+    S = S * dd + _SC[1]
+    C = C * dd + _CC[0]
+    S = S * dd + _SC[0]
+    return C + S * a, S * b, S * c, C - S * a
+
+
+@nb.njit(parallel=True, cache=True, fastmath={"contract"}, error_model="numpy")
+def half_period_products(
+    w0: np.ndarray,
+    b1: np.ndarray,
+    b2: np.ndarray,
+    Omega: np.ndarray,
+    nsteps: np.ndarray,
+    starts: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover - compiled
+    r"""Return :math:`P = h_{11}h_{22}` and :math:`Q = h_{12}h_{21}` of the half-period map.
+
+    The equation is shifted by a quarter period, :math:`s = \tau - T/4`, which
+    makes its coefficient even, :math:`w(s) = w_0 + \beta_1\cos\Omega s
+    - \beta_2\cos 2\Omega s`; ``H`` maps the state at s = 0 to s = T/2 in
+    ``nsteps`` steps, and the trace of the monodromy matrix is 2(P + Q).
+    """
+    n = w0.size
+    P = np.empty(n)
+    Q = np.empty(n)
+    nchunks = starts.size - 1
+    for ci in nb.prange(nchunks):
+        lo = starts[ci]
+        hi = starts[ci + 1]
+        m = hi - lo
+        N = nsteps[lo]
+        h11 = np.ones(m)
+        h12 = np.zeros(m)
+        h21 = np.zeros(m)
+        h22 = np.ones(m)
+        hs = np.empty(m)
+        for k in range(m):
+            hs[k] = math.pi / (Omega[lo + k] * N)
+        for j in range(N):
+            t1 = math.pi * (j + _C1) / N
+            t2 = math.pi * (j + 0.5) / N
+            t3 = math.pi * (j + _C3) / N
+            ca1 = math.cos(t1)
+            ca2 = math.cos(t2)
+            ca3 = math.cos(t3)
+            cb1 = math.cos(2.0 * t1)
+            cb2 = math.cos(2.0 * t2)
+            cb3 = math.cos(2.0 * t3)
+            for k in range(m):
+                i = lo + k
+                w1 = w0[i] + b1[i] * ca1 - b2[i] * cb1
+                w2 = w0[i] + b1[i] * ca2 - b2[i] * cb2
+                w3 = w0[i] + b1[i] * ca3 - b2[i] * cb3
+                e11, e12, e21, e22 = _step(w1, w2, w3, hs[k])
+                x11 = e11 * h11[k] + e12 * h21[k]
+                x12 = e11 * h12[k] + e12 * h22[k]
+                x21 = e21 * h11[k] + e22 * h21[k]
+                x22 = e21 * h12[k] + e22 * h22[k]
+                h11[k] = x11
+                h12[k] = x12
+                h21[k] = x21
+                h22[k] = x22
+        for k in range(m):
+            P[lo + k] = h11[k] * h22[k]
+            Q[lo + k] = h12[k] * h21[k]
+    return P, Q
+
+
+@nb.njit(parallel=True, cache=True, fastmath={"contract"}, error_model="numpy")
+def full_period_monodromy(
+    w0: np.ndarray,
+    b1: np.ndarray,
+    b2: np.ndarray,
+    Omega: np.ndarray,
+    nsteps: np.ndarray,
+    starts: np.ndarray,
+) -> np.ndarray:  # pragma: no cover - compiled
+    """Return the (n, 4) entries (m11, m12, m21, m22) of the monodromy over [0, T]."""
+    n = w0.size
+    out = np.empty((n, 4))
+    nchunks = starts.size - 1
+    for ci in nb.prange(nchunks):
+        lo = starts[ci]
+        hi = starts[ci + 1]
+        m = hi - lo
+        N = nsteps[lo]
+        h11 = np.ones(m)
+        h12 = np.zeros(m)
+        h21 = np.zeros(m)
+        h22 = np.ones(m)
+        hs = np.empty(m)
+        for k in range(m):
+            hs[k] = 2.0 * math.pi / (Omega[lo + k] * N)
+        for j in range(N):
+            t1 = 2.0 * math.pi * (j + _C1) / N
+            t2 = 2.0 * math.pi * (j + 0.5) / N
+            t3 = 2.0 * math.pi * (j + _C3) / N
+            sa1 = math.sin(t1)
+            sa2 = math.sin(t2)
+            sa3 = math.sin(t3)
+            cb1 = math.cos(2.0 * t1)
+            cb2 = math.cos(2.0 * t2)
+            cb3 = math.cos(2.0 * t3)
+            for k in range(m):
+                i = lo + k
+                w1 = w0[i] + b1[i] * sa1 + b2[i] * cb1
+                w2 = w0[i] + b1[i] * sa2 + b2[i] * cb2
+                w3 = w0[i] + b1[i] * sa3 + b2[i] * cb3
+                e11, e12, e21, e22 = _step(w1, w2, w3, hs[k])
+                x11 = e11 * h11[k] + e12 * h21[k]
+                x12 = e11 * h12[k] + e12 * h22[k]
+                x21 = e21 * h11[k] + e22 * h21[k]
+                x22 = e21 * h12[k] + e22 * h22[k]
+                h11[k] = x11
+                h12[k] = x12
+                h21[k] = x21
+                h22[k] = x22
+        for k in range(m):
+            out[lo + k, 0] = h11[k]
+            out[lo + k, 1] = h12[k]
+            out[lo + k, 2] = h21[k]
+            out[lo + k, 3] = h22[k]
+    return out
+
+
+@nb.njit(parallel=True, cache=True, fastmath={"contract"}, error_model="numpy")
+def multipliers_from_products(
+    P: np.ndarray, Q: np.ndarray, c: np.ndarray, T: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - compiled
+    """Multipliers, ln max|rho|, exponents and sign (twin of floquet._multipliers_numpy)."""
+    n = P.size
+    rho = np.empty((n, 2), dtype=np.complex128)
+    exps = np.empty((n, 2), dtype=np.complex128)
+    log_max = np.empty(n)
+    sign = np.empty(n, dtype=np.int8)
+    for i in nb.prange(n):
+        p = P[i]
+        q = Q[i]
+        s = p + q
+        pq = p * q
+        root = math.sqrt(abs(pq))
+        decay = math.exp(-c[i] * T[i])
+        if pq > 0.0:
+            u = 2.0 * min(abs(p), abs(q)) + 2.0 * root
+            lb = math.log1p(u)
+            if s < 0.0:
+                big = -(1.0 + u)
+                theta = math.pi
+                sign[i] = -1
+            else:
+                big = 1.0 + u
+                theta = 0.0
+                sign[i] = 1
+            rho[i, 0] = complex(decay * big, 0.0)
+            rho[i, 1] = complex(decay / big, 0.0)
+            exps[i, 0] = complex(lb / T[i] - c[i], theta / T[i])
+            exps[i, 1] = complex(-lb / T[i] - c[i], theta / T[i])
+        else:
+            lb = 0.0
+            r = math.hypot(s, 2.0 * root)
+            cs = s / r
+            sn = 2.0 * root / r
+            theta = math.atan2(2.0 * root, s)
+            sign[i] = 0
+            rho[i, 0] = complex(decay * cs, decay * sn)
+            rho[i, 1] = complex(decay * cs, -decay * sn)
+            exps[i, 0] = complex(-c[i], theta / T[i])
+            exps[i, 1] = complex(-c[i], -theta / T[i])
+        log_max[i] = lb - c[i] * T[i]
+    return rho, log_max, exps, sign
