@@ -530,7 +530,7 @@ def fit_muscle(
     >>> P, x = np.meshgrid(np.linspace(0, 100e3, 6), np.linspace(0, 0.03, 4))
     >>> F = true.force(x.ravel(), P.ravel())
     >>> fit = fit_muscle(P.ravel(), x.ravel(), F, lmax=0.074)
-    >>> round(fit.constants[0], 6), round(fit.constants[1] * 1e3, 9)  # c1 [N], c2 [N/kPa]
+    >>> round(float(fit.constants[0]), 6), round(float(fit.constants[1]) * 1e3, 9)  # N, N/kPa
     (-234.25, 1.96)
     """
     lm = float(_validate.positive("lmax", lmax, "m"))
@@ -669,9 +669,10 @@ def displacement_from_length(
 
     Examples
     --------
-    >>> displacement_from_length([0.074, 0.064], reference_length=0.074,
-    ...                          convention="contraction").tolist()
-    [0.0, 0.01]
+    >>> x = displacement_from_length([0.074, 0.064], reference_length=0.074,
+    ...                              convention="contraction")
+    >>> (x * 1e3).round(9).tolist()  # mm
+    [0.0, 10.0]
     """
     _validate.choice("convention", convention, ("extension", "contraction"))
     l0 = float(_validate.positive("reference_length", reference_length, "m"))
@@ -853,9 +854,9 @@ def read_muscle_csv(
     for role in ("pressure", x_role, "force"):
         if role not in found:
             wanted = "'displacement' or 'length'" if role == x_role else repr(role)
-            names = [c.split("[")[0].strip().lower() for c in ignored]
-            close = difflib.get_close_matches(role, names, n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
+            names = {c.split("[")[0].strip().lower(): c for c in ignored}
+            close = difflib.get_close_matches(role, list(names), n=1)
+            hint = f"; is {names[close[0]]!r} a misspelling of it?" if close else ""
             shown = ",".join(h.strip() for h in header)
             raise ValueError(
                 f"{source}: missing column {wanted} (the header is {shown!r}){hint}; "
