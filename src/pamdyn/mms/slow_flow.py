@@ -147,9 +147,18 @@ class SlowFlow:
         A[..., 0, 0], A[..., 0, 1], A[..., 0, 2] = m11, m12, b1
         A[..., 1, 0], A[..., 1, 1], A[..., 1, 2] = m21, m22, b2
         A = A * e[..., None, None]
-        E = expm(A[..., None, :, :] * t[:, None, None])  # shape (..., n, 3, 3)
-        z0 = np.stack((pp, qq, np.ones(shape)), axis=-1)[..., None, :, None]
-        z = (E @ z0)[..., 0]
+        z0 = np.stack((pp, qq, np.ones(shape)), axis=-1)
+        z = np.empty((*shape, t.size, 3))
+        steps = np.diff(t)
+        if t.size > 2 and np.allclose(steps, steps[0], rtol=1e-12, atol=0.0):
+            # uniform grid: one exact step matrix, applied repeatedly
+            step = expm(A * steps[0])
+            z[..., 0, :] = np.einsum("...ij,...j->...i", expm(A * t[0]), z0)
+            for k in range(1, t.size):
+                z[..., k, :] = np.einsum("...ij,...j->...i", step, z[..., k - 1, :])
+        else:
+            E = expm(A[..., None, :, :] * t[:, None, None])  # shape (..., n, 3, 3)
+            z = (E @ z0[..., None, :, None])[..., 0]
         return np.asarray(z[..., 0]), np.asarray(z[..., 1])
 
 
