@@ -1,0 +1,422 @@
+r"""Global sensitivity of a sweep output to its parameters: Sobol' and Morris (SALib).
+
+A designer asks which muscle constants and system parameters matter for, say,
+the steady swing.  Two standard answers, both computed with SALib [2]_:
+
+* **Sobol' indices** (variance-based, [3]_): for independent parameters
+  :math:`X_i` uniform on their ranges, the first-order index
+  :math:`S_i = V[E(Y|X_i)]/V(Y)` is the share of the output's variance due to
+  :math:`X_i` alone, and the total index :math:`S_{Ti} = E[V(Y|X_{\sim i})]/V(Y)`
+  the share it has a part in, interactions included.  Estimated from a Saltelli
+  sample of :math:`N(D + 2)` points (``calc_second_order=False``) with
+  bootstrap confidence intervals.
+* **Morris elementary effects** [4]_: a cheap screening.  :math:`\mu^*`, the
+  mean of the absolute elementary effects (in output units per unit range),
+  ranks the parameters; :math:`\sigma` large against :math:`\mu^*` flags
+  nonlinearity or interaction.  Costs :math:`r(D + 1)` points for `r`
+  trajectories.
+
+`sobol_indices` and `morris_indices` work on any vectorised function of named
+parameters; `sweep_sensitivity` builds the sample over physical parameter
+ranges, runs it through the sweep engine (any executor, optionally resumable
+on disk) and analyses one output variable.
+
+References
+----------
+.. [1] B. Kalita and S. K. Dwivedy, Eqs. (1)-(7).
+.. [2] J. Herman and W. Usher, "SALib: An open-source Python library for
+   sensitivity analysis", J. Open Source Softw. 2(9), 2017.
+.. [3] A. Saltelli et al., "Variance based sensitivity analysis of model
+   output", Comput. Phys. Commun. 181, 259-270, 2010.
+.. [4] F. Campolongo, J. Cariboni and A. Saltelli, "An effective screening
+   design for sensitivity analysis of large models", Environ. Model. Softw. 22,
+   1509-1518, 2007.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "SensitivityResult",
+    "morris_indices",
+    "sobol_indices",
+    "sweep_sensitivity",
+]
+
+_FloatArray = NDArray[np.float64]
+Function = Callable[[dict[str, _FloatArray]], ArrayLike]
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class SensitivityResult:
+    """Sensitivity indices of one output with respect to named parameters.
+
+    Attributes
+    ----------
+    method : {"sobol", "morris"}
+        The estimator.
+    output : str
+        Name of the analysed output.
+    units : str
+        Unit of the output (the unit of Morris ``mu``, ``mu_star`` and ``sigma``).
+    parameters : tuple of str
+        The parameters, in the order of the index arrays.
+    ranges : dict
+        Parameter -> (lower, upper) in SI units.
+    indices : dict of str to ndarray
+        Sobol: ``S1``, ``S1_conf``, ``ST``, ``ST_conf`` (dimensionless).
+        Morris: ``mu``, ``mu_star``, ``mu_star_conf``, ``sigma`` (output units).
+    n_evaluations : int
+        Number of model evaluations.
+    seed : int
+        Seed of the sample and of the bootstrap.
+    conf_level : float
+        Confidence level of the ``*_conf`` half-widths.
+    """
+
+    method: Literal["sobol", "morris"]
+    output: str
+    units: str
+    parameters: tuple[str, ...]
+    ranges: Mapping[str, tuple[float, float]]
+    indices: Mapping[str, _FloatArray]
+    n_evaluations: int
+    seed: int
+    conf_level: float
+
+    def __getitem__(self, name: str) -> dict[str, float]:
+        """Return ``{parameter: value}`` of index `name` (e.g. ``result["ST"]``)."""
+        return {p: float(v) for p, v in zip(self.parameters, self.indices[name], strict=True)}
+
+    def ranking(self) -> tuple[str, ...]:
+        """Return the parameters, most influential first (by ``ST`` or ``mu_star``)."""
+        key = self.indices["ST" if self.method == "sobol" else "mu_star"]
+        order = np.argsort(-np.asarray(key), kind="stable")
+        return tuple(self.parameters[i] for i in order)
+
+    def to_xarray(self) -> Any:
+        """Return the indices as an `xarray.Dataset` over the dimension ``parameter``."""
+        import xarray as xr
+
+        units = "1" if self.method == "sobol" else self.units
+        data = {
+            name: ("parameter", np.asarray(v), {"units": units})
+            for name, v in self.indices.items()
+        }
+        return xr.Dataset(
+            data,
+            coords={
+                "parameter": list(self.parameters),
+                "lower": ("parameter", [self.ranges[p][0] for p in self.parameters]),
+                "upper": ("parameter", [self.ranges[p][1] for p in self.parameters]),
+            },
+            attrs={
+                "method": self.method,
+                "output": self.output,
+                "n_evaluations": self.n_evaluations,
+                "seed": self.seed,
+                "conf_level": self.conf_level,
+            },
+        )
+
+
+def _problem(ranges: Mapping[str, tuple[float, float]]) -> dict[str, Any]:
+    if not ranges:
+        raise ValueError("`ranges` must name at least one parameter; got none.")
+    bounds = []
+    for name, r in ranges.items():
+        lo, hi = (float(b) for b in r)
+        if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
+            raise ValueError(
+                f"the range of `{name}` must be finite with lower < upper; got {r!r}."
+            )
+        bounds.append([lo, hi])
+    return {"num_vars": len(ranges), "names": list(ranges), "bounds": bounds}
+
+
+def _evaluate(function: Function, names: list[str], X: _FloatArray) -> _FloatArray:
+    Y = np.asarray(function({n: X[:, j] for j, n in enumerate(names)}), dtype=np.float64)
+    Y = np.broadcast_to(Y, (X.shape[0],)).copy() if Y.ndim == 0 else Y.reshape(-1)
+    if Y.shape[0] != X.shape[0]:
+        raise ValueError(
+            f"the function must return one value per point; got {Y.shape[0]} for "
+            f"{X.shape[0]} points."
+        )
+    bad = ~np.isfinite(Y)
+    if np.any(bad):
+        raise ValueError(
+            f"the output is not finite at {int(bad.sum())} of {Y.size} sample points (first "
+            f"at {dict(zip(names, X[np.flatnonzero(bad)[0]].tolist(), strict=True))}); the "
+            "estimators need a value everywhere, so narrow the ranges to where the output "
+            "exists."
+        )
+    return Y
+
+
+def _check_int(name: str, value: int, minimum: int) -> int:
+    n = int(value)
+    if n != value or n < minimum:
+        raise ValueError(f"`{name}` must be a whole number >= {minimum}; got {value!r}.")
+    return n
+
+
+def sobol_indices(
+    function: Function,
+    ranges: Mapping[str, tuple[float, float]],
+    *,
+    n: int = 1024,
+    seed: int = 0,
+    num_resamples: int = 100,
+    conf_level: float = 0.95,
+    output: str = "y",
+    units: str = "1",
+) -> SensitivityResult:
+    r"""Estimate first-order and total Sobol' indices of `function` (SALib, [3]_).
+
+    Parameters
+    ----------
+    function : callable
+        ``function({name: array (m,)}) -> array (m,)``, vectorised over points.
+    ranges : mapping of str to (float, float)
+        Parameter -> (lower, upper); parameters are uniform and independent.
+    n : int, optional
+        Base sample size N (a power of 2); ``N (D + 2)`` evaluations.  Default 1024.
+    seed : int, optional
+        Seed of the scrambled Sobol' sample and of the bootstrap.
+    num_resamples : int, optional
+        Bootstrap resamples for the confidence intervals.
+    conf_level : float, optional
+        Confidence level of ``S1_conf`` and ``ST_conf``.
+    output, units : str, optional
+        Name and unit of the output, stored with the result.
+
+    Returns
+    -------
+    SensitivityResult
+        With ``S1``, ``S1_conf``, ``ST``, ``ST_conf``.
+
+    Raises
+    ------
+    ValueError
+        If `n` is not a power of 2, a range is empty, or the output is not finite
+        somewhere.
+
+    Examples
+    --------
+    >>> r = sobol_indices(lambda p: p["a"] + 0.0 * p["b"], {"a": (0, 1), "b": (0, 1)}, n=256)
+    >>> round(r["ST"]["a"], 2), r["ST"]["b"]
+    (1.0, 0.0)
+    """
+    from SALib.analyze import sobol as analyze
+    from SALib.sample import sobol as sample
+
+    N = _check_int("n", n, 2)
+    if N & (N - 1):
+        raise ValueError(f"`n` must be a power of 2 for Sobol' indices; got {n!r}.")
+    problem = _problem(ranges)
+    X = sample.sample(problem, N, calc_second_order=False, scramble=True, seed=seed)
+    Y = _evaluate(function, problem["names"], X)
+    res = analyze.analyze(
+        problem,
+        Y,
+        calc_second_order=False,
+        num_resamples=_check_int("num_resamples", num_resamples, 1),
+        conf_level=conf_level,
+        print_to_console=False,
+        seed=seed,
+    )
+    return SensitivityResult(
+        method="sobol",
+        output=output,
+        units=units,
+        parameters=tuple(problem["names"]),
+        ranges={k: (float(a), float(b)) for k, (a, b) in ranges.items()},
+        indices={
+            k: np.asarray(res[k], dtype=np.float64) for k in ("S1", "S1_conf", "ST", "ST_conf")
+        },
+        n_evaluations=int(X.shape[0]),
+        seed=seed,
+        conf_level=conf_level,
+    )
+
+
+def morris_indices(
+    function: Function,
+    ranges: Mapping[str, tuple[float, float]],
+    *,
+    trajectories: int = 64,
+    num_levels: int = 4,
+    seed: int = 0,
+    num_resamples: int = 100,
+    conf_level: float = 0.95,
+    output: str = "y",
+    units: str = "1",
+) -> SensitivityResult:
+    r"""Estimate Morris elementary-effect statistics of `function` (SALib, [4]_).
+
+    The elementary effect of :math:`x_i` is :math:`[f(x + \Delta e_i) - f(x)]/\Delta`
+    with :math:`\Delta` a fraction of the range; SALib reports it per unit of the
+    *normalised* range, so :math:`\mu^*` is in output units: for
+    :math:`f = \sum a_i x_i` it is :math:`|a_i|(u_i - l_i)` exactly.
+
+    Parameters
+    ----------
+    function, ranges
+        As for `sobol_indices`.
+    trajectories : int, optional
+        Number of trajectories r; ``r (D + 1)`` evaluations.  Default 64.
+    num_levels : int, optional
+        Grid levels p of each parameter (even); default 4.
+    seed, num_resamples, conf_level, output, units
+        As for `sobol_indices`.
+
+    Returns
+    -------
+    SensitivityResult
+        With ``mu``, ``mu_star``, ``mu_star_conf`` and ``sigma``, in output units.
+    """
+    from SALib.analyze import morris as analyze
+    from SALib.sample import morris as sample
+
+    r = _check_int("trajectories", trajectories, 2)
+    p = _check_int("num_levels", num_levels, 2)
+    problem = _problem(ranges)
+    X = sample.sample(problem, r, num_levels=p, seed=seed)
+    Y = _evaluate(function, problem["names"], X)
+    res = analyze.analyze(
+        problem,
+        X,
+        Y,
+        num_resamples=_check_int("num_resamples", num_resamples, 1),
+        conf_level=conf_level,
+        print_to_console=False,
+        num_levels=p,
+        seed=seed,
+    )
+    return SensitivityResult(
+        method="morris",
+        output=output,
+        units=units,
+        parameters=tuple(problem["names"]),
+        ranges={k: (float(a), float(b)) for k, (a, b) in ranges.items()},
+        indices={
+            k: np.asarray(res[k], dtype=np.float64)
+            for k in ("mu", "mu_star", "mu_star_conf", "sigma")
+        },
+        n_evaluations=int(X.shape[0]),
+        seed=seed,
+        conf_level=conf_level,
+    )
+
+
+def sweep_sensitivity(
+    ranges: Mapping[str, tuple[float, float]],
+    variable: str,
+    *,
+    method: Literal["sobol", "morris"] = "sobol",
+    n: int = 1024,
+    fixed: Mapping[str, float] | None = None,
+    options: Mapping[str, Mapping[str, Any]] | None = None,
+    executor: Any = None,
+    path: str | Path | None = None,
+    resume: bool = False,
+    chunk_size: int = 4096,
+    seed: int = 0,
+    **analysis: Any,
+) -> SensitivityResult:
+    """Sensitivity of a sweep output variable to physical parameter ranges, Eqs. (1)-(7) of [1]_.
+
+    Parameters
+    ----------
+    ranges : mapping of str to (float, float)
+        Sweep parameter (see `pamdyn.sweep.spec.PARAMETERS`) -> (lower, upper)
+        in SI units.
+    variable : str
+        An output variable, e.g. ``"steady_amplitude"``, ``"static_offset"``,
+        ``"max_abs_multiplier"``; the output that provides it is computed.
+    method : {"sobol", "morris"}, optional
+        Estimator; default Sobol'.
+    n : int, optional
+        Sobol' base sample size (power of 2), or Morris trajectories.
+    fixed : mapping, optional
+        Parameters held at non-Table-1 values, SI units.
+    options : mapping, optional
+        Output options, as in `SweepSpec`.
+    executor : optional
+        As for `run_sweep`.
+    path : str or Path, optional
+        Where to keep the evaluations (a resumable sweep store); default a
+        temporary directory, deleted afterwards.
+    resume : bool, optional
+        Resume the evaluations at `path`.
+    chunk_size : int, optional
+        Points per chunk.
+    seed : int, optional
+        Seed of the sample and the bootstrap.
+    **analysis
+        Further options of `sobol_indices` / `morris_indices`.
+
+    Returns
+    -------
+    SensitivityResult
+        The indices of `variable` with respect to the parameters of `ranges`.
+
+    Raises
+    ------
+    ValueError
+        For an unknown variable, or if the variable is not finite at some sample
+        point (e.g. no equilibrium, or no steady state where the motion is
+        unstable): narrow the ranges.
+    """
+    from pamdyn.sweep.outputs import OUTPUTS
+    from pamdyn.sweep.runner import run_sweep
+    from pamdyn.sweep.spec import PointList, SweepSpec, canonical_name
+
+    owner = next((o for o in OUTPUTS.values() for v in o.variables if v.name == variable), None)
+    if owner is None:
+        known = ", ".join(v.name for o in OUTPUTS.values() for v in o.variables)
+        raise ValueError(f"unknown output variable {variable!r}; known: {known}.")
+    units = next(v.units for v in owner.variables if v.name == variable)
+    canonical = {canonical_name(k): v for k, v in ranges.items()}
+    fixed_ = dict(fixed or {})
+    opts = {k: v for k, v in (options or {}).items() if k == owner.name}
+
+    def function(points: dict[str, _FloatArray]) -> _FloatArray:
+        spec = SweepSpec(
+            design=PointList(points=points),
+            outputs=(owner.name,),
+            fixed=fixed_,
+            options=opts,
+            chunk_size=chunk_size,
+            title=f"sensitivity ({method}) of {variable}",
+        )
+        if path is not None:
+            ds = run_sweep(spec, path, executor=executor, resume=resume, overwrite=not resume)
+            return np.asarray(ds[variable].values, dtype=np.float64)
+        with tempfile.TemporaryDirectory(prefix="pamdyn-sensitivity-") as tmp:
+            ds = run_sweep(spec, Path(tmp) / "evaluations.nc", executor=executor)
+            return np.asarray(ds[variable].values, dtype=np.float64)
+
+    if method == "sobol":
+        return sobol_indices(
+            function, canonical, n=n, seed=seed, output=variable, units=units, **analysis
+        )
+    if method == "morris":
+        return morris_indices(
+            function,
+            canonical,
+            trajectories=n,
+            seed=seed,
+            output=variable,
+            units=units,
+            **analysis,
+        )
+    raise ValueError(f"`method` must be 'sobol' or 'morris'; got {method!r}.")
