@@ -128,6 +128,16 @@ class SensitivityResult:
         )
 
 
+def _salib(method: str) -> tuple[Any, Any]:
+    """Import SALib's analyse and sample modules of `method` (SALib ships no type hints)."""
+    import importlib
+
+    return (
+        importlib.import_module(f"SALib.analyze.{method}"),
+        importlib.import_module(f"SALib.sample.{method}"),
+    )
+
+
 def _problem(ranges: Mapping[str, tuple[float, float]]) -> dict[str, Any]:
     if not ranges:
         raise ValueError("`ranges` must name at least one parameter; got none.")
@@ -215,8 +225,7 @@ def sobol_indices(
     >>> round(r["ST"]["a"], 2), r["ST"]["b"]
     (1.0, 0.0)
     """
-    from SALib.analyze import sobol as analyze
-    from SALib.sample import sobol as sample
+    analyze, sample = _salib("sobol")
 
     N = _check_int("n", n, 2)
     if N & (N - 1):
@@ -283,8 +292,7 @@ def morris_indices(
     SensitivityResult
         With ``mu``, ``mu_star``, ``mu_star_conf`` and ``sigma``, in output units.
     """
-    from SALib.analyze import morris as analyze
-    from SALib.sample import morris as sample
+    analyze, sample = _salib("morris")
 
     r = _check_int("trajectories", trajectories, 2)
     p = _check_int("num_levels", num_levels, 2)
