@@ -644,3 +644,36 @@ def test_fit_record_validates_its_shapes():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert fit.estimate("c2")[0] == pytest.approx(1.96e-3, rel=1e-10)
+
+
+def test_case_overrides_put_the_fitted_muscle_into_a_case(example_fit):
+    from pamdyn.config import load_case
+
+    case = load_case(overrides=example_fit.case_overrides())
+    m = case.system.muscle
+    np.testing.assert_allclose([m.c1, m.c2, m.c3, m.d1, m.d2], example_fit.constants, rtol=1e-9)
+
+
+def test_results_convert_to_json(example_fit):
+    import json
+
+    system = PAMSystem.from_paper()
+    p = system.tuned_pressure(mean=30e3, amplitude=7e3, frequency_ratio=1.5)
+    u = propagate_uncertainty(example_fit, system, p, n_samples=20, quantities=["static_offset"])
+    doc = json.loads(json.dumps({"fit": example_fit.to_dict(), "uncertainty": u.to_dict()}))
+    assert doc["fit"]["constants"]["c2"]["unit"] == "N/Pa"
+    assert doc["uncertainty"]["static_offset"]["unit"] == "m"
+
+
+@needs_steady
+def test_a_resonant_swing_beyond_lmax_is_flagged(example_fit):
+    # At simple resonance (Omega = 1) with eps mu = 0.002 the steady amplitude is about
+    # eps |f2| / (2 eps mu) = 0.73 mm / 0.004 ~ 180 mm (closed form of the forced linear
+    # oscillator at resonance), more than lmax = 74 mm.
+    system = PAMSystem.from_paper()
+    p = system.tuned_pressure(mean=30e3, amplitude=7e3, frequency_ratio=1.0)
+    u = propagate_uncertainty(
+        example_fit, system, p, n_samples=50, quantities=["static_offset", "amplitude"]
+    )
+    assert any("exceeds the muscle length lmax" in w for w in u.warnings)
+    assert u.amplitude.nominal > LMAX

@@ -421,6 +421,63 @@ class MuscleFit:
         lines.append(f'lmax = "{self.lmax * 1e3:.{digits}g} mm"')
         return "\n".join(lines) + "\n"
 
+    def case_overrides(self, *, digits: int = 10) -> list[str]:
+        """Return ``section.key=value`` overrides that put the fitted muscle into a case.
+
+        For `pamdyn.config.load_case` (``overrides=``) or the CLI's ``--set``:
+        ``['muscle.c1="-234.25 N"', ..., 'muscle.lmax="74 mm"']``.  Loading a
+        case with them makes every derived quantity (ω0, a tuned frequency, the
+        static offset) use the fitted constants.
+        """
+        out = []
+        for i, name in enumerate(CONSTANT_NAMES):
+            unit, f = _DISPLAY[i]
+            out.append(f'muscle.{name}="{self.constants[i] * f:.{digits}g} {unit}"')
+        out.append(f'muscle.lmax="{self.lmax * 1e3:.{digits}g} mm"')
+        return out
+
+    def to_dict(self) -> dict[str, object]:
+        """Return the fit as plain data for JSON: every value as ``{"value", "unit"}``, SI."""
+
+        def q(value: float, unit: str) -> dict[str, object]:
+            return {"value": float(value), "unit": unit}
+
+        constants: dict[str, object] = {}
+        for i, name in enumerate(CONSTANT_NAMES):
+            unit = CONSTANT_UNITS[i]
+            constants[name] = {
+                "value": float(self.constants[i]),
+                "unit": unit,
+                "standard_error": float(self.standard_errors[i]),
+                "interval": [float(v) for v in self.intervals[i]],
+            }
+        return {
+            "source": self.source,
+            "equation": "F = (c1 + c2 P + c3 P^2) x/lmax + d1 + d2 P  (Eq. 2)",
+            "constants": constants,
+            "lmax": q(self.lmax, "m"),
+            "level": self.level,
+            "covariance": {"order": list(CONSTANT_NAMES), "matrix": self.covariance.tolist()},
+            "correlation": self.correlation.tolist(),
+            "r_squared": self.r_squared,
+            "residual_std": q(self.residual_std, "N"),
+            "dof": self.dof,
+            "t_critical": self.t_critical,
+            "condition_number": self.condition_number,
+            "n_points": self.n_points,
+            "n_pressures": self.n_pressures,
+            "n_displacements": self.n_displacements,
+            "pressure_range": {
+                "value": [float(self.pressure.min()), float(self.pressure.max())],
+                "unit": "Pa",
+            },
+            "displacement_range": {
+                "value": [float(self.displacement.min()), float(self.displacement.max())],
+                "unit": "m",
+            },
+            "warnings": list(self.warnings),
+        }
+
     def summary(self) -> str:
         """Return a plain-text table of the fit, every number with its unit."""
         pct = f"{100 * self.level:g} %"
@@ -1118,6 +1175,43 @@ class ResponseUncertainty:
     distribution: str
     level: float
 
+    def to_dict(self) -> dict[str, object]:
+        """Return the intervals as plain data for JSON (SI values with their units)."""
+        out: dict[str, object] = {
+            "n_samples": self.n_samples,
+            "seed": self.seed,
+            "distribution": self.distribution,
+            "level": self.level,
+            "hold": self.hold,
+            "operating_point": {
+                "mean": {"value": float(np.asarray(self.pressure.mean)), "unit": "Pa"},
+                "amplitude": {"value": float(np.asarray(self.pressure.amplitude)), "unit": "Pa"},
+                "angular_frequency": {
+                    "value": float(np.asarray(self.pressure.angular_frequency)),
+                    "unit": "rad/s",
+                },
+            },
+        }
+        for q in (self.static_offset, self.amplitude, self.max_abs_multiplier):
+            if q is None:
+                continue
+            out[q.name] = {
+                "description": q.description,
+                "unit": q.unit,
+                "nominal": q.nominal,
+                "median": q.median,
+                "mean": q.mean,
+                "std": q.std,
+                "interval": [q.lower, q.upper],
+                "n_valid": q.n_valid,
+                "note": q.note,
+            }
+        out["probability_unstable"] = self.probability_unstable
+        out["n_no_equilibrium"] = self.n_no_equilibrium
+        out["unavailable"] = list(self.unavailable)
+        out["warnings"] = list(self.warnings)
+        return out
+
     def summary(self) -> str:
         """Return a plain-text summary, every number with its unit."""
         p = self.pressure
@@ -1149,6 +1243,11 @@ class ResponseUncertainty:
 
 
 _QUANTITIES = ("static_offset", "amplitude", "max_abs_multiplier")
+_STEADY_FLAGS = (
+    ("swing_exceeds_lmax", "the steady swing (max - min) exceeds the muscle length lmax"),
+    ("beyond_linear_range", "the steady swing is beyond the linear range of Eq. (2)"),
+    ("negative_pressure", "the pressure P(t) goes negative (P0 > Pm)"),
+)
 
 
 def _have(module: str) -> bool:
@@ -1342,6 +1441,11 @@ def propagate_uncertainty(
                 lv,
                 f"pamdyn.steady harmonic balance; {s_good.message}",
             )
+            for attr, text in _STEADY_FLAGS:
+                flag = getattr(s_good, attr, None)
+                if flag is not None and np.any(flag):
+                    count = int(np.count_nonzero(flag))
+                    notes.append(f"{count} of {n} samples: {text} (pamdyn.steady)")
         else:
             unavailable.append("amplitude: pamdyn.steady is not available")
     if "max_abs_multiplier" in quantities:
