@@ -349,7 +349,7 @@ def _default_axes(
     if x is None:
         x = ("frequency", np.linspace(0.5, 14.0, 400))  # Hz: Omega ~ 0.08 .. 2.2 for Table 1
     if y is None:
-        y = ("amplitude", np.linspace(0.0, 30e3, 400))  # Pa: up to the mean pressure
+        y = ("amplitude", np.linspace(0.0, 70e3, 400))  # Pa: Table 2 goes up to 70 kPa
     return x, y
 
 
@@ -376,8 +376,11 @@ def stability_chart(
     x, y : (str, array_like), optional
         Swept parameters and their values in SI units (see `CHART_PARAMETERS`).
         Defaults: ``("frequency", linspace(0.5, 14, 400))`` Hz by
-        ``("amplitude", linspace(0, 30e3, 400))`` Pa, a 400 x 400 chart that
-        covers the tongues near :math:`\Omega = 2/n`, n = 1 ... 12.
+        ``("amplitude", linspace(0, 70e3, 400))`` Pa (the range of Table 2), a
+        400 x 400 chart over :math:`\Omega \approx 0.08 \dots 2.2`, i.e. the tongues
+        near :math:`\Omega = 2/n` for n = 1 ... 25.  Above :math:`P_0 = P_m` the
+        gauge pressure goes negative during part of the cycle; the chart records
+        that warning in `StabilityChart.notes`.
     mean, amplitude : float, optional
         :math:`P_m` and :math:`P_0` in Pa where they are not swept (Table 1: 30 and 7 kPa).
     frequency : float, optional
