@@ -476,13 +476,11 @@ class SteadyState:
 
     @property
     def valid(self) -> _BoolArray:
-        """True where no validity flag is raised (flags that are unknown count as raised)."""
+        """True where no validity flag is raised (an unknown flag, None, counts as raised)."""
         out = np.ones(self.shape, dtype=bool)
         for flag in (self.swing_exceeds_lmax, self.negative_pressure, self.beyond_linear_range):
-            out &= np.zeros(self.shape, dtype=bool) if flag is None else ~flag
-            if flag is None:
-                out &= False
-        return out
+            out = out & (np.zeros(self.shape, dtype=bool) if flag is None else ~flag)
+        return np.asarray(out)
 
     # ----------------------------------------------------------- physical units
     def _mm(self, value: _FloatArray) -> _FloatArray:
@@ -744,7 +742,7 @@ def periodic_steady_state(
         ).reshape(-1)
 
     def shaped(v: NDArray[Any] | None) -> Any:
-        return None if v is None else np.ascontiguousarray(v.reshape(shape))
+        return None if v is None else v.reshape(shape).copy()
 
     flags = {
         "steady swing (max - min) exceeds the muscle length lmax": swing_flag,
