@@ -129,7 +129,10 @@ def _stderr() -> Console:
 def _stdout() -> Console:
     from rich.console import Console
 
-    return Console(highlight=False, soft_wrap=True)
+    console = Console(highlight=False)
+    if not console.is_terminal:  # a pipe or a file: wide enough not to wrap the tables
+        console = Console(highlight=False, width=140)
+    return console
 
 
 def _fail(code: int, message: str, debug: bool) -> NoReturn:
@@ -220,11 +223,11 @@ def _record_warnings() -> contextlib.AbstractContextManager[list[warnings.Warnin
     return cm
 
 
-def _report_warnings(messages: list[str], quiet: bool) -> None:
+def _report_warnings(messages: list[str], quiet: bool, kind: str = "warning") -> None:
     if quiet:
         return
     for text in messages:
-        typer.echo(f"pamdyn: warning: {' '.join(text.split())}", err=True)
+        typer.echo(f"pamdyn: {kind}: {' '.join(text.split())}", err=True)
 
 
 def _unique(items: list[str]) -> list[str]:
@@ -253,25 +256,14 @@ def _q(value: float, unit: str) -> dict[str, Any]:
 
 def _case_document(case: Case) -> dict[str, Any]:
     """Return the resolved case as JSON: parameters (SI, with units), derived values, warnings."""
-    from pamdyn import units
-    from pamdyn.config import SCHEMA, derived_parameters
+    from pamdyn.config import derived_parameters
 
     params: dict[str, dict[str, Any]] = {}
     for section, keys in case.values.items():
         params[section] = {}
         for key, value in keys.items():
-            spec = SCHEMA[section][key]
-            given = case.given.get(f"{section}.{key}")
-            if spec.dimension in ("choice", "integer"):
-                entry: dict[str, Any] = {"value": value}
-            elif spec.dimension == "initial":
-                if isinstance(value, tuple):
-                    entry = {"value": {"x": _q(value[0], "m"), "v": _q(value[1], "m/s")}}
-                else:
-                    entry = {"value": value}
-            else:
-                entry = _q(value, units.dimension(spec.dimension).si)
-            entry["from"] = given or "default"
+            entry, _ = _render(case, section, key, value)
+            entry["from"] = case.given.get(f"{section}.{key}") or "default"
             params[section][key] = entry
     derived = {
         name: {"value": v, "unit": u or "1", "description": d}
@@ -284,6 +276,57 @@ def _case_document(case: Case) -> dict[str, Any]:
         "derived": derived,
         "warnings": list(case.warnings),
     }
+
+
+#: Display units for SI units in human-readable output.
+_DISPLAY = {"m": "mm", "N/m": "N/mm", "Pa": "kPa", "m/s": "mm/s"}
+
+
+def _render(case: Case, section: str, key: str, value: Any) -> tuple[dict[str, Any], str]:
+    """Return a resolved case value as a JSON entry (SI, with unit) and as display text."""
+    from pamdyn import units
+    from pamdyn.config import SCHEMA, range_unit
+
+    spec = SCHEMA[section][key]
+    dim = spec.dimension
+    if dim in ("choice", "integer", "bool", "orders"):
+        text = (
+            str(list(value))
+            if dim == "orders"
+            else str(value).lower()
+            if dim == "bool"
+            else str(value)
+        )
+        return {"value": list(value) if dim == "orders" else value}, text
+    if dim == "initial":
+        if not isinstance(value, tuple):
+            return {"value": value}, str(value)
+        entry = {"value": {"x": _q(value[0], "m"), "v": _q(value[1], "m/s")}}
+        text = (
+            f"x = {units.format_quantity(value[0], 'mm', si='m')}, "
+            f"v = {units.format_quantity(value[1], 'mm/s', si='m/s')}"
+        )
+        return entry, text
+
+    def show(v: float, si: str, display: str = "") -> str:
+        if si == "rad/s":
+            return (
+                f"{units.format_quantity(v, 'rad/s')} "
+                f"({units.format_quantity(v, 'Hz', si='rad/s')})"
+            )
+        if not si:
+            return units.format_quantity(v, "")
+        return units.format_quantity(v, display or _DISPLAY.get(si, si), si=si)
+
+    if dim.startswith("range:"):
+        si = range_unit(spec, case.values[section])
+        lo, hi = value
+        return {
+            "value": [float(lo), float(hi)],
+            "unit": si or "1",
+        }, f"{show(lo, si)} to {show(hi, si)}"
+    si = units.dimension(dim).si
+    return _q(value, si), show(value, si, spec.display)
 
 
 def _print_json(document: Any) -> None:
@@ -301,31 +344,13 @@ def _show_case(case: Case, console: Console) -> None:
     title = f"{case.source}" + (f" — {case.title}" if case.title else "")
     table = Table(title=title, show_lines=False, title_justify="left")
     table.add_column("key", no_wrap=True)
-    table.add_column("value", justify="right")
+    table.add_column("value", justify="right", no_wrap=True)
     table.add_column("from", no_wrap=True)
     table.add_column("meaning")
     for section, keys in case.values.items():
         for key, value in keys.items():
             spec = SCHEMA[section][key]
-            if spec.dimension in ("choice", "integer"):
-                shown = str(value)
-            elif spec.dimension == "initial":
-                shown = (
-                    f"x = {units.format_quantity(value[0], 'mm', si='m')}, "
-                    f"v = {units.format_quantity(value[1], 'mm/s', si='m/s')}"
-                    if isinstance(value, tuple)
-                    else str(value)
-                )
-            elif spec.dimension == "frequency":
-                shown = (
-                    f"{units.format_quantity(value, 'rad/s')} "
-                    f"({units.format_quantity(value, 'Hz', si='rad/s')})"
-                )
-            elif spec.display:
-                si = units.dimension(spec.dimension).si
-                shown = units.format_quantity(value, spec.display, si=si)
-            else:
-                shown = units.format_quantity(value, "")
+            _, shown = _render(case, section, key, value)
             origin = case.given.get(f"{section}.{key}", "default")
             if origin == case.source:
                 origin = "file"
@@ -740,6 +765,338 @@ def _steady_figure(
         plot_time_response(orbit, ax=ax, label="periodic steady state (harmonic balance)")
         ax.axhline(_scalar(state.mean_mm), color="0.5", lw=0.8, ls=":", label="mean")
         ax.legend(loc="best", fontsize="small")
+        fig.suptitle(_figure_title(case, sets), fontsize="medium")
+        return [io.write_figure(stem.with_suffix(f".{f}"), fig, dpi=150) for f in formats]
+    finally:
+        plt.close(fig)
+
+
+@app.command(
+    epilog=_examples(
+        "pamdyn response                       # Table 1, Omega = 0.2 ... 4",
+        "pamdyn response case.toml --set system.stiffness='8 N/mm' --out results",
+        'pamdyn response --set response.frequency_range=\'["2 Hz", "15 Hz"]\' --json',
+        "pamdyn response --set response.quantity=mean --format svg",
+    ),
+)
+def response(
+    case_file: CaseFile = None,
+    set_: SetOpt = None,
+    out: OutOpt = Path("pamdyn-out"),
+    fmt: FormatOpt = None,
+    no_plot: NoPlotOpt = False,
+    json_: JsonOpt = False,
+    quiet: QuietOpt = False,
+    debug: DebugOpt = False,
+) -> None:
+    """Frequency-response curve: the exact steady state over a sweep of the frequency.
+
+    Sweeps the excitation frequency over response.ratio_range (Ω = Ω̄/ω0) or
+    response.frequency_range (Hz or rad/s) at the case's Pm and P0 (the
+    case's own frequency is not used), with harmonic balance at each frequency
+    (tolerance and truncation from [steady]) and the unstable bands located by
+    Floquet analysis (pamdyn.response.frequency_response).  Writes
+    frequency_response.csv (Omega [1], frequency [Hz], mean, amplitude and
+    peak-to-peak [m], stable [1]), frequency_response.json (natural frequency,
+    unstable bands in Hz, peak, notes) and the curve, frequency_response.png.
+    """
+    with _handled(debug):
+        formats = _formats(fmt)
+        case = _load(case_file, set_)
+        outdir = _out_dir(out)
+        opts = case.values["response"]
+        osc = case.oscillator()
+        if "frequency_range" in opts:
+            lo, hi = opts["frequency_range"]
+            ratio_range = (lo / float(osc.omega0), hi / float(osc.omega0))
+        else:
+            ratio_range = opts["ratio_range"]
+        from pamdyn.response import frequency_response
+
+        with _record_warnings() as caught, _progress("frequency response", quiet):
+            warnings.simplefilter("always")
+            fr = frequency_response(
+                case.system,
+                mean=float(case.pressure.mean),
+                amplitude=float(case.pressure.amplitude),
+                ratio_range=(float(ratio_range[0]), float(ratio_range[1])),
+                points=opts["points"],
+                tol=case.values["steady"]["tol"],
+                max_harmonics=case.values["steady"]["max_harmonics"],
+                eps=case.values["system"]["eps"],
+                band_tol=opts["band_tol"],
+                mms=opts["mms"],
+            )
+        messages = _unique([*case.warnings, *(str(w.message) for w in caught)])
+        notes = list(fr.notes)
+        stable = (
+            np.ones(fr.Omega.shape, dtype=bool) if fr.stable is None else np.asarray(fr.stable)
+        )
+        amp = np.asarray(fr.amplitude_mm)
+        summary: dict[str, Any] = {
+            "method": "harmonic balance at each frequency, unstable bands by Floquet analysis",
+            "points": int(fr.Omega.size),
+            "ratio_range": {"value": [float(fr.Omega[0]), float(fr.Omega[-1])], "unit": "1"},
+            "frequency_range": {
+                "value": [float(fr.frequency_hz[0]), float(fr.frequency_hz[-1])],
+                "unit": "Hz",
+            },
+            "natural_frequency": _q(fr.omega0, "rad/s"),
+            "natural_frequency_hz": _q(fr.natural_frequency_hz, "Hz"),
+            "unstable_bands": [
+                {
+                    "lower": _q(float(lo_hz), "Hz"),
+                    "upper": _q(float(hi_hz), "Hz"),
+                    "lower_Omega": _q(float(lo_w), "1"),
+                    "upper_Omega": _q(float(hi_w), "1"),
+                }
+                for (lo_hz, hi_hz), (lo_w, hi_w) in zip(
+                    fr.unstable_bands_hz, fr.unstable_bands_Omega, strict=True
+                )
+            ],
+            "mms_bands": [
+                {
+                    "label": band.label,
+                    "lower": _q(band.lower_hz, "Hz"),
+                    "upper": _q(band.upper_hz, "Hz"),
+                }
+                for band in fr.mms_bands
+            ],
+            "message": fr.steady.message,
+        }
+        if np.any(np.isfinite(amp)):
+            j = int(np.nanargmax(amp))
+            summary["peak"] = {
+                "frequency": _q(float(fr.frequency_hz[j]), "Hz"),
+                "Omega": _q(float(fr.Omega[j]), "1"),
+                "amplitude": _q(float(amp[j]) * 1e-3, "m"),
+                "mean": _q(float(fr.mean_mm[j]) * 1e-3, "m"),
+            }
+        document = _case_document(case)
+        document["analysis"] = "response"
+        document["summary"] = summary
+        document["warnings"] = messages
+        document["notes"] = notes
+        from pamdyn import io
+
+        files = [
+            io.write_csv(
+                outdir / "frequency_response.csv",
+                {
+                    "Omega [1]": fr.Omega,
+                    "frequency [Hz]": fr.frequency_hz,
+                    "mean [m]": np.asarray(fr.mean_mm) * 1e-3,
+                    "amplitude [m]": amp * 1e-3,
+                    "peak_to_peak [m]": np.asarray(fr.peak_to_peak_mm) * 1e-3,
+                    "stable [1]": stable.astype(int),
+                },
+                comments=[
+                    "pamdyn response: exact periodic steady state (harmonic balance); "
+                    f"empty where unstable (Floquet); case {case.source}"
+                ],
+            )
+        ]
+        if not no_plot:
+            files += _response_figure(fr, outdir / "frequency_response", formats, case, set_)
+        files.append(outdir / "frequency_response.json")
+        document["files"] = [str(f) for f in files]
+        io.write_json(outdir / "frequency_response.json", document)
+        if json_:
+            _print_json(document)
+        elif not quiet:
+            _print_response_summary(summary, files)
+        _report_warnings(messages, quiet)
+        _report_warnings(notes, quiet, kind="note")
+
+
+def _response_figure(
+    fr: Any, stem: Path, formats: tuple[str, ...], case: Case, sets: list[str] | None
+) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pamdyn import io
+    from pamdyn.plotting.response import plot_frequency_response
+
+    fig, ax = plt.subplots(figsize=(8, 5), layout="constrained")
+    try:
+        plot_frequency_response(
+            fr,
+            ax=ax,
+            quantity=case.values["response"]["quantity"],
+            mms=case.values["response"]["mms"],
+        )
+        fig.suptitle(_figure_title(case, sets), fontsize="medium")
+        return [io.write_figure(stem.with_suffix(f".{f}"), fig, dpi=150) for f in formats]
+    finally:
+        plt.close(fig)
+
+
+def _print_response_summary(summary: dict[str, Any], files: list[Path]) -> None:
+    from pamdyn.units import format_quantity
+
+    lo, hi = summary["frequency_range"]["value"]
+    lines = [
+        f"frequency response: {summary['points']} frequencies from "
+        f"{format_quantity(lo, 'Hz')} to {format_quantity(hi, 'Hz')}; natural frequency "
+        f"{format_quantity(summary['natural_frequency_hz']['value'], 'Hz')}"
+    ]
+    if "peak" in summary:
+        peak = summary["peak"]
+        lines.append(
+            f"  largest amplitude {format_quantity(peak['amplitude']['value'], 'mm', si='m')} "
+            f"at {format_quantity(peak['frequency']['value'], 'Hz')} "
+            f"(Omega = {peak['Omega']['value']:.4g})"
+        )
+    for band in summary["unstable_bands"]:
+        lines.append(
+            f"  unstable (no steady state) from {format_quantity(band['lower']['value'], 'Hz')} "
+            f"to {format_quantity(band['upper']['value'], 'Hz')}"
+        )
+    lines += [f"  wrote {f}" for f in files]
+    for line in lines:
+        typer.echo(line)
+
+
+@app.command(
+    epilog=_examples(
+        "pamdyn stability                      # frequency 0.5-14 Hz by P0 0-30 kPa",
+        "pamdyn stability case.toml --set system.stiffness='8 N/mm' --out results",
+        "pamdyn stability --set stability.y=stiffness --set stability.x_points=200 --json",
+        "pamdyn stability --set stability.x=frequency_ratio --set stability.x_range='[1.5, 2.5]'",
+    ),
+)
+def stability(
+    case_file: CaseFile = None,
+    set_: SetOpt = None,
+    out: OutOpt = Path("pamdyn-out"),
+    fmt: FormatOpt = None,
+    no_plot: NoPlotOpt = False,
+    json_: JsonOpt = False,
+    quiet: QuietOpt = False,
+    debug: DebugOpt = False,
+) -> None:
+    """Stability chart: exact Floquet stability over two parameters (pamdyn.charts).
+
+    Sweeps stability.x and stability.y (any two of frequency, frequency_ratio,
+    amplitude, mean, stiffness, mu, mass) over their ranges; the others are the
+    case's.  Every grid point is a Floquet analysis of the homogeneous Eq. (7),
+    so every tongue the grid resolves appears, with the multiple-scales
+    transition curves for comparison.  Writes stability_chart.nc (the grid,
+    NetCDF, with units), stability_chart.csv (one row per point),
+    stability_chart.json (summary) and the chart, stability_chart.png.
+    """
+    with _handled(debug):
+        formats = _formats(fmt)
+        case = _load(case_file, set_)
+        outdir = _out_dir(out)
+        opts = case.values["stability"]
+        axes = {}
+        for axis in ("x", "y"):
+            name = opts[axis]
+            lo, hi = opts[f"{axis}_range"]
+            values = np.linspace(lo, hi, opts[f"{axis}_points"])
+            if name == "frequency":
+                values = values / (2 * np.pi)  # the chart's frequency axis is in Hz
+            axes[axis] = (name, values)
+        fixed_frequency = (
+            float(case.pressure.frequency_hz) if "frequency" in case.values["pressure"] else None
+        )
+        from pamdyn.charts import CHART_PARAMETERS, stability_chart
+
+        with _record_warnings() as caught, _progress("Floquet stability chart", quiet):
+            warnings.simplefilter("always")
+            chart = stability_chart(
+                case.system,
+                x=axes["x"],
+                y=axes["y"],
+                mean=float(case.pressure.mean),
+                amplitude=float(case.pressure.amplitude),
+                frequency=fixed_frequency,
+                frequency_ratio=float(case.values["pressure"].get("frequency_ratio", 1.0)),
+                eps=case.values["system"]["eps"],
+                rtol=opts["rtol"],
+                mms_orders=opts["mms_orders"],
+            )
+        messages = _unique([*case.warnings, *(str(w.message) for w in caught)])
+        notes = [n for n in chart.notes if n not in messages]
+        dataset = chart.to_xarray()
+        xs, xlabel = chart.display("x")
+        ys, ylabel = chart.display("y")
+        px, py = CHART_PARAMETERS[chart.x_name], CHART_PARAMETERS[chart.y_name]
+        summary: dict[str, Any] = {
+            "method": "Floquet multipliers of the homogeneous Eq. (7) at every grid point",
+            "x": {"name": chart.x_name, "label": xlabel, "unit": px.display_unit,
+                  "range": [float(xs[0]), float(xs[-1])], "points": int(xs.size)},
+            "y": {"name": chart.y_name, "label": ylabel, "unit": py.display_unit,
+                  "range": [float(ys[0]), float(ys[-1])], "points": int(ys.size)},
+            "unstable_fraction": _q(chart.unstable_fraction, "1"),
+            "largest_growth_rate": _q(float(np.max(chart.growth_rate_per_s)), "1/s"),
+            "fixed": {
+                name: _q(value * CHART_PARAMETERS[name].display_scale,
+                         CHART_PARAMETERS[name].display_unit)
+                for name, value in chart.fixed
+            },
+            "message": chart.floquet.message,
+        }  # fmt: skip
+        document = _case_document(case)
+        document["analysis"] = "stability"
+        document["summary"] = summary
+        document["warnings"] = messages
+        document["notes"] = notes
+        from pamdyn import io
+
+        X, Y = np.meshgrid(xs, ys)
+        ux = "" if px.display_unit == "1" else px.display_unit
+        uy = "" if py.display_unit == "1" else py.display_unit
+        files = [
+            io.write_netcdf(outdir / "stability_chart.nc", dataset),
+            io.write_csv(
+                outdir / "stability_chart.csv",
+                {
+                    f"{chart.y_name} [{uy or '1'}]": Y,
+                    f"{chart.x_name} [{ux or '1'}]": X,
+                    "stable [1]": np.asarray(chart.stable).astype(int),
+                    "max_abs_multiplier [1]": chart.max_abs_multiplier,
+                    "growth_rate [1/s]": chart.growth_rate_per_s,
+                },
+                comments=[f"pamdyn stability: Floquet stability of Eq. (7); case {case.source}"],
+            ),
+        ]
+        if not no_plot:
+            files += _stability_figure(chart, outdir / "stability_chart", formats, case, set_)
+        files.append(outdir / "stability_chart.json")
+        document["files"] = [str(f) for f in files]
+        io.write_json(outdir / "stability_chart.json", document)
+        if json_:
+            _print_json(document)
+        elif not quiet:
+            typer.echo(
+                f"stability chart: {ys.size} x {xs.size} points over {xlabel} and {ylabel}; "
+                f"{100 * chart.unstable_fraction:.3g} % unstable; {chart.floquet.message}"
+            )
+            for f in files:
+                typer.echo(f"  wrote {f}")
+        _report_warnings(messages, quiet)
+        _report_warnings(notes, quiet, kind="note")
+
+
+def _stability_figure(
+    chart: Any, stem: Path, formats: tuple[str, ...], case: Case, sets: list[str] | None
+) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pamdyn import io
+    from pamdyn.plotting.stability import plot_stability_chart
+
+    fig, ax = plt.subplots(figsize=(8, 5.5), layout="constrained")
+    try:
+        plot_stability_chart(chart, ax=ax)
         fig.suptitle(_figure_title(case, sets), fontsize="medium")
         return [io.write_figure(stem.with_suffix(f".{f}"), fig, dpi=150) for f in formats]
     finally:

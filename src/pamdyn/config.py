@@ -42,6 +42,8 @@ from pamdyn.system import (
 )
 
 __all__ = [
+    "CHART_AXES",
+    "CHART_AXIS_DIMENSIONS",
     "MMS_AUTO_DISTANCE",
     "SCHEMA",
     "Case",
@@ -51,10 +53,25 @@ __all__ = [
     "derived_parameters",
     "load_case",
     "parse_override",
+    "range_unit",
     "resolve_case",
 ]
 
 Range = Literal["finite", "positive", "nonnegative"]
+
+#: Axes of a stability chart (the names of `pamdyn.charts.CHART_PARAMETERS`): the
+#: dimension and range of their values in a case file, and the default range used
+#: when a file names the axis but not its range.
+CHART_AXIS_DIMENSIONS: dict[str, tuple[str, Range, list[object]]] = {
+    "frequency": ("frequency", "positive", ["0.5 Hz", "14 Hz"]),
+    "frequency_ratio": ("dimensionless", "positive", [0.1, 2.5]),
+    "amplitude": ("pressure", "nonnegative", ["0 kPa", "30 kPa"]),
+    "mean": ("pressure", "nonnegative", ["0 kPa", "100 kPa"]),
+    "stiffness": ("stiffness", "nonnegative", ["4 N/mm", "20 N/mm"]),
+    "mu": ("dimensionless", "nonnegative", [0.0, 0.2]),
+    "mass": ("mass", "positive", ["1 kg", "12 kg"]),
+}
+CHART_AXES = tuple(CHART_AXIS_DIMENSIONS)
 
 
 class CaseError(ValueError):
@@ -211,6 +228,60 @@ SCHEMA: dict[str, dict[str, Key]] = {
             "integer", 128, "positive", "samples per period of the orbit", minimum=4
         ),
     },
+    "response": {
+        "ratio_range": Key(
+            "range:dimensionless",
+            [0.2, 4.0],
+            "positive",
+            "sweep of Ω = Ω̄/ω0 (lowest, highest)",
+        ),
+        "frequency_range": Key(
+            "range:frequency",
+            None,
+            "positive",
+            "sweep of the excitation frequency instead, e.g. ['1 Hz', '25 Hz']",
+        ),
+        "points": Key(
+            "integer", 1201, "positive", "uniform points (clusters at resonances added)", minimum=2
+        ),
+        "quantity": Key(
+            "choice",
+            "amplitude",
+            help="what the figure draws: 'amplitude', 'mean' or 'peak_to_peak'",
+            choices=("amplitude", "mean", "peak_to_peak"),
+        ),
+        "mms": Key("bool", True, help="overlay the multiple-scales curves and tongues"),
+        "band_tol": Key(
+            "dimensionless", 1e-9, "positive", "tolerance in Ω of the unstable band edges"
+        ),
+    },
+    "stability": {
+        "x": Key(
+            "choice",
+            "frequency",
+            help="horizontal axis: " + ", ".join(repr(a) for a in CHART_AXES),
+            choices=CHART_AXES,
+        ),
+        "x_range": Key("range:axis:x", ["0.5 Hz", "14 Hz"], help="lowest and highest x"),
+        "x_points": Key("integer", 400, "positive", "grid points along x", minimum=1),
+        "y": Key(
+            "choice",
+            "amplitude",
+            help="vertical axis (same choices as x)",
+            choices=CHART_AXES,
+        ),
+        "y_range": Key("range:axis:y", ["0 kPa", "30 kPa"], help="lowest and highest y"),
+        "y_points": Key("integer", 400, "positive", "grid points along y", minimum=1),
+        "rtol": Key(
+            "dimensionless",
+            1e-6,
+            "nonnegative",
+            "stable where max|Floquet multiplier| <= 1 + rtol",
+        ),
+        "mms_orders": Key(
+            "orders", [1], help="orders of the MMS transition curves drawn: [], [1], [1, 2]"
+        ),
+    },
 }
 
 #: Pairs of keys of which a file may give at most one.
@@ -218,6 +289,7 @@ EXCLUSIVE: tuple[tuple[str, str, str], ...] = (
     ("system", "mu", "c"),
     ("pressure", "frequency_ratio", "frequency"),
     ("simulation", "periods", "duration"),
+    ("response", "ratio_range", "frequency_range"),
 )
 
 _TOP_LEVEL = {"title"}
@@ -365,8 +437,15 @@ def _suggest(word: str, options: Sequence[str]) -> str:
     return f"allowed: {allowed}{hint}"
 
 
+def _si_unit(dimension: str) -> str:
+    try:
+        return units.dimension(dimension).si
+    except KeyError:
+        return ""
+
+
 def _check_range(source: str, dotted: str, value: float, spec: Key) -> float:
-    unit = units.dimension(spec.dimension).si if spec.dimension not in ("integer",) else ""
+    unit = _si_unit(spec.dimension)
     shown = f" {unit}" if unit else ""
     if not math.isfinite(value):
         raise CaseError(source, dotted, f"must be a finite number{shown}; got {value!r}")
@@ -410,7 +489,62 @@ def _resolve_initial(source: str, dotted: str, raw: object) -> InitialState:
     )
 
 
-def _resolve_value(source: str, dotted: str, raw: object, spec: Key) -> object:
+def _range_dimension(spec: Key, section_values: Mapping[str, Any]) -> Key:
+    """Return the `Key` that each end of a ``range:`` key is checked against."""
+    dim = spec.dimension.removeprefix("range:")
+    if dim.startswith("axis:"):
+        axis = section_values[dim.removeprefix("axis:")]
+        name, rng, _ = CHART_AXIS_DIMENSIONS[axis]
+        return Key(name, None, rng)
+    return Key(dim, None, spec.range)
+
+
+def range_unit(spec: Key, section_values: Mapping[str, Any]) -> str:
+    """Return the SI unit of the ends of a ``range:`` key ("" if dimensionless)."""
+    return _si_unit(_range_dimension(spec, section_values).dimension)
+
+
+def _resolve_range(
+    source: str, dotted: str, raw: object, spec: Key, section_values: Mapping[str, Any]
+) -> tuple[float, float]:
+    end = _range_dimension(spec, section_values)
+    example = units.dimension(end.dimension).example if end.dimension != "dimensionless" else "1"
+    if not isinstance(raw, list | tuple) or len(raw) != 2:
+        raise CaseError(
+            source,
+            dotted,
+            f"expected a pair [lowest, highest] of {end.dimension} values, such as "
+            f"[{example!r}, ...]; got {raw!r}",
+        )
+    out = []
+    for i, item in enumerate(raw):
+        try:
+            v = units.parse_quantity(item, end.dimension)
+        except units.UnitError as exc:
+            raise CaseError(source, f"{dotted}[{i}]", str(exc)) from None
+        out.append(_check_range(source, f"{dotted}[{i}]", v, end))
+    if not out[1] > out[0]:
+        raise CaseError(source, dotted, f"must be increasing [lowest, highest]; got {raw!r}")
+    return (out[0], out[1])
+
+
+def _resolve_value(
+    source: str, dotted: str, raw: object, spec: Key, section_values: Mapping[str, Any]
+) -> object:
+    if spec.dimension.startswith("range:"):
+        return _resolve_range(source, dotted, raw, spec, section_values)
+    if spec.dimension == "bool":
+        if not isinstance(raw, bool):
+            raise CaseError(source, dotted, f"expected true or false; got {raw!r}")
+        return raw
+    if spec.dimension == "orders":
+        if (
+            not isinstance(raw, list)
+            or any(isinstance(o, bool) or o not in (1, 2) for o in raw)
+            or len(set(raw)) != len(raw)
+        ):
+            raise CaseError(source, dotted, f"expected a list of orders from 1, 2; got {raw!r}")
+        return tuple(int(o) for o in raw)
     if spec.dimension == "initial":
         return _resolve_initial(source, dotted, raw)
     if spec.dimension == "choice":
@@ -524,11 +658,16 @@ def resolve_case(
         for key, spec in keys.items():
             if key in merged[section]:
                 src, raw = merged[section][key]
+            elif spec.dimension.startswith("range:axis:"):
+                axis = values[section][spec.dimension.removeprefix("range:axis:")]
+                src, raw = "<defaults>", CHART_AXIS_DIMENSIONS[axis][2]
             else:
                 src, raw = "<Table 1 defaults>", spec.default
             if raw is None:
                 continue
-            values[section][key] = _resolve_value(src, f"{section}.{key}", raw, spec)
+            values[section][key] = _resolve_value(
+                src, f"{section}.{key}", raw, spec, values[section]
+            )
     # keys left to their defaults that an exclusive partner replaced
     for sec, a, b in EXCLUSIVE:
         if b in values[sec] and f"{sec}.{a}" not in given:
@@ -600,6 +739,19 @@ def _build(
                 f"must not exceed the length of the run ({run:g} excitation periods); "
                 f"got {simv['window_periods']!r}",
             )
+    stab = values["stability"]
+    if stab["x"] == stab["y"]:
+        raise CaseError(
+            given.get("stability.y", source),
+            "stability.y",
+            f"must differ from stability.x; both are {stab['x']!r}",
+        )
+    if {stab["x"], stab["y"]} == {"frequency", "frequency_ratio"}:
+        raise CaseError(
+            given.get("stability.y", source),
+            "stability.y",
+            "only one of stability.x and stability.y can be a frequency axis",
+        )
     sim = SimulationOptions(
         periods=simv.get("periods"),
         duration=simv.get("duration"),

@@ -166,9 +166,23 @@ def _cell(value: Any) -> str:
 
 
 def write_netcdf(path: str | Path, dataset: Any) -> Path:
-    """Write an `xarray.Dataset` (or DataArray) to NetCDF-4 atomically (h5netcdf engine)."""
+    """Write an `xarray.Dataset` (or DataArray) to a NetCDF file atomically.
+
+    NetCDF-4 (HDF5) through the h5netcdf engine when its HDF5 backend (h5py)
+    is installed, otherwise classic NetCDF-3 through SciPy; xarray, netCDF4
+    and the NetCDF tools read both.  Boolean variables are stored as 0/1 bytes
+    with xarray's ``dtype: bool`` attribute, so they read back as booleans.
+
+    Returns
+    -------
+    Path
+        `path`.
+    """
+    import importlib.util
+
+    engine = "h5netcdf" if importlib.util.find_spec("h5py") is not None else "scipy"
     with atomic_path(path) as tmp:
-        dataset.to_netcdf(tmp, engine="h5netcdf")
+        dataset.to_netcdf(tmp, engine=engine)
     return Path(path)
 
 
