@@ -1077,8 +1077,13 @@ class QuantityInterval:
     def __str__(self) -> str:
         f, u = (1e3, "mm") if self.unit == "m" else (1.0, self.unit)
         unit = f" {u}" if u else ""
+        at = (
+            f"{self.nominal * f:.5g}{unit} at the fitted constants"
+            if math.isfinite(self.nominal)
+            else "none at the fitted constants"
+        )
         return (
-            f"{self.description}: {self.nominal * f:.5g}{unit} at the fitted constants; "
+            f"{self.description}: {at}; "
             f"{100 * self.level:g} % interval [{self.lower * f:.5g}, {self.upper * f:.5g}]{unit} "
             f"(median {self.median * f:.5g}{unit}, {self.n_valid} of {self.samples.size} samples)"
         )
