@@ -160,6 +160,8 @@ class Window:
             Window bounds measured from the start of the series.
         """
         end = np.asarray(t_end, dtype=np.float64)
+        if self.last is None and self.start is None and self.stop is None:
+            return np.zeros_like(end), end.copy()
         scale = np.asarray(period, dtype=np.float64) if self.unit == "periods" else 1.0
         if self.unit == "periods" and not np.all(np.isfinite(scale)):
             raise ValueError(
@@ -353,19 +355,17 @@ def measures(
     xmax = np.take_along_axis(xa, jmax[..., None], axis=-1)[..., 0]
     xmin = np.take_along_axis(xa, jmin[..., None], axis=-1)[..., 0]
     if refine:
-        n = xa.shape[-1]
-
-        def interior(j: NDArray[np.intp]) -> NDArray[np.bool_]:
-            jm = np.clip(j - 1, 0, n - 1)
-            jp = np.clip(j + 1, 0, n - 1)
-            inside = (
-                np.take_along_axis(mask, jm[..., None], -1)[..., 0]
-                & np.take_along_axis(mask, jp[..., None], -1)[..., 0]
-            )
-            return np.asarray((j > 0) & (j < n - 1) & inside)
-
-        xmax = np.maximum(xmax, _parabolic_peak(ta, xa, jmax, interior(jmax)))
-        xmin = np.minimum(xmin, _parabolic_peak(ta, xa, jmin, interior(jmin)))
+        # refine at the most extreme interior sample (both neighbours in the window), so
+        # that a sampled extreme at the window's edge does not hide a peak inside it
+        inner = mask.copy()
+        inner[..., 0] = False
+        inner[..., -1] = False
+        inner[..., 1:-1] &= mask[..., :-2] & mask[..., 2:]
+        has = np.any(inner, axis=-1)
+        jmax_i = np.argmax(np.where(inner, xa, -np.inf), axis=-1)
+        jmin_i = np.argmin(np.where(inner, xa, np.inf), axis=-1)
+        xmax = np.maximum(xmax, _parabolic_peak(ta, xa, jmax_i, has))
+        xmin = np.minimum(xmin, _parabolic_peak(ta, xa, jmin_i, has))
     return ResponseMeasures(
         mean=_real(mean),
         midrange=_real(0.5 * (xmax + xmin)),
