@@ -677,3 +677,24 @@ def test_a_resonant_swing_beyond_lmax_is_flagged(example_fit):
     )
     assert any("exceeds the muscle length lmax" in w for w in u.warnings)
     assert u.amplitude.nominal > LMAX
+
+
+def test_static_offset_intervals_cover_the_true_offset_95_percent_of_the_time():
+    # End to end: 400 synthetic data sets (Table 1 + 1.5 N noise), each fitted and
+    # propagated; the true static offset (Table 1 system, Eqs. 5-6) should fall in the 95 %
+    # interval 95 % +- 3 sigma of the time (binomial sigma 0.0109; the offset is nearly
+    # linear in the constants, so the t-sampled interval is close to exact).
+    P, x = grid()
+    F0 = np.asarray(TABLE1.force(x, P))
+    system = PAMSystem.from_paper()
+    p = system.tuned_pressure(mean=30e3, amplitude=7e3, frequency_ratio=1.5)
+    true = float(system.static_equilibrium(p))
+    hits = 0
+    for seed in range(N_SEEDS):
+        F = F0 + np.random.default_rng(10_000 + seed).normal(0.0, 1.5, F0.size)
+        fit = fit_muscle(P, x, F, lmax=LMAX)
+        u = propagate_uncertainty(
+            fit, system, p, n_samples=1000, seed=seed, quantities=["static_offset"]
+        )
+        hits += int(u.static_offset.lower <= true <= u.static_offset.upper)
+    assert abs(hits / N_SEEDS - 0.95) <= 3 * SIGMA_COVERAGE
