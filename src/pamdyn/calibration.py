@@ -794,7 +794,12 @@ def _unit_factor(column: str, unit: str, dim: str, source: str) -> float:
     try:
         return units.parse_quantity(f"1 {unit.strip()}", dim)
     except units.UnitError as exc:
-        raise ValueError(f"{source}: column {column!r}: {exc}.") from None
+        example = units.dimension(dim).example.split(" ", 1)[-1]
+        base = column.split("[")[0].strip()
+        raise ValueError(
+            f"{source}: column {column!r}: the unit {unit.strip()!r} is not a unit of {dim}; "
+            f"write the column as '{base} [{example}]' (pamdyn.units: {exc})."
+        ) from None
 
 
 def _to_si(value: object, dim: str, name: str) -> float:
