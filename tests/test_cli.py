@@ -401,3 +401,147 @@ def test_steady_inside_the_principal_tongue_reports_no_steady_state(tmp_path):
     assert doc["summary"]["status"] == 1
     assert doc["summary"]["mean"]["value"] is None
     assert not (tmp_path / "steady_state.csv").exists()
+
+
+# -------------------------------------------------------------------- response
+RESPONSE_SMALL = [
+    "--set",
+    "response.points=41",
+    "--set",
+    "response.ratio_range=[0.5, 2.5]",
+    "--set",
+    "response.mms=false",
+]
+
+
+def _omega0_by_hand(k):
+    # Eq. (5) with Table 1 constants, typed from the paper: omega0^2 = (k + (c1 + c2 Pm +
+    # c3 (Pm^2 + P0^2/2))/lmax)/m
+    Pm, P0 = 30e3, 7e3
+    return np.sqrt((k + (-234.25 + 1.96e-3 * Pm - 3e-9 * (Pm**2 + P0**2 / 2)) / 0.074) / 6.0)
+
+
+def test_response_equals_the_python_api(tmp_path):
+    from pamdyn.response import frequency_response
+
+    result = run("response", *RESPONSE_SMALL, "--out", tmp_path, "--json")
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    header, data = read_csv(tmp_path / "frequency_response.csv")
+    assert header == [
+        "Omega [1]",
+        "frequency [Hz]",
+        "mean [m]",
+        "amplitude [m]",
+        "peak_to_peak [m]",
+        "stable [1]",
+    ]
+    ref = frequency_response(points=41, ratio_range=(0.5, 2.5), mms=False)
+    np.testing.assert_allclose(data[:, 1], ref.frequency_hz, rtol=1e-15)
+    np.testing.assert_allclose(data[:, 3], ref.amplitude_mm * 1e-3, rtol=1e-12)
+    assert doc["summary"]["natural_frequency"]["value"] == pytest.approx(
+        _omega0_by_hand(12e3), rel=1e-12
+    )
+    # the principal tongue contains Omega = 2: steady states are missing there
+    (band,) = doc["summary"]["unstable_bands"]
+    assert band["lower_Omega"]["value"] < 2.0 < band["upper_Omega"]["value"]
+    inside = (data[:, 0] > band["lower_Omega"]["value"]) & (
+        data[:, 0] < band["upper_Omega"]["value"]
+    )
+    assert np.all(data[inside, 5] == 0)
+    assert np.all(np.isnan(data[inside, 3]))
+
+
+def test_response_frequency_range_in_hz(tmp_path):
+    result = run(
+        "response",
+        "--set",
+        'response.frequency_range=["2 Hz", "10 Hz"]',
+        "--set",
+        "response.points=21",
+        "--set",
+        "response.mms=false",
+        "--out",
+        tmp_path,
+        "--no-plot",
+        "--quiet",
+    )
+    assert result.exit_code == 0, result.output
+    _, data = read_csv(tmp_path / "frequency_response.csv")
+    assert data[0, 1] == pytest.approx(2.0, rel=1e-12)
+    assert data[-1, 1] == pytest.approx(10.0, rel=1e-12)
+
+
+# ------------------------------------------------------------------- stability
+STABILITY_SMALL = [
+    "--set",
+    "stability.x=frequency_ratio",
+    "--set",
+    "stability.x_range=[1.9, 2.1]",
+    "--set",
+    "stability.x_points=5",
+    "--set",
+    'stability.y_range=["1 kPa", "30 kPa"]',
+    "--set",
+    "stability.y_points=4",
+]
+
+
+def test_stability_writes_the_api_chart(tmp_path):
+    import xarray as xr
+
+    from pamdyn.charts import stability_chart
+
+    result = run("stability", *STABILITY_SMALL, "--out", tmp_path, "--json")
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    ref = stability_chart(
+        x=("frequency_ratio", np.linspace(1.9, 2.1, 5)),
+        y=("amplitude", np.linspace(1e3, 30e3, 4)),
+        frequency_ratio=1.0,
+    )
+    with xr.open_dataset(tmp_path / "stability_chart.nc") as ds:
+        assert ds["stable"].dims == ("amplitude", "frequency_ratio")
+        assert ds["amplitude"].attrs["units"] == "kPa"
+        np.testing.assert_array_equal(ds["stable"].values, ref.stable)
+        np.testing.assert_allclose(ds["max_abs_multiplier"].values, ref.max_abs_multiplier)
+    header, data = read_csv(tmp_path / "stability_chart.csv")
+    assert header[:3] == ["amplitude [kPa]", "frequency_ratio [1]", "stable [1]"]
+    assert data.shape == (20, 5)
+    assert doc["summary"]["unstable_fraction"]["value"] == pytest.approx(ref.unstable_fraction)
+    # first-order estimate, independent of the Floquet code: at Omega = 2 the free motion
+    # of x'' + 2 eps mu x' + (1 + eps p1 sin 2tau) x = 0 grows at eps p1/4 - eps mu per tau,
+    # > 0 for P0 = 30 kPa (eps p1 ~ 0.075 > 4 eps mu = 0.008): the centre is unstable
+    centre = (data[:, 0] == 30.0) & np.isclose(data[:, 1], 2.0)
+    assert data[centre, 2].tolist() == [0]
+    assert (tmp_path / "stability_chart.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_stability_axes_must_differ(tmp_path):
+    result = run("stability", "--set", "stability.y=frequency", "--out", tmp_path, "--quiet")
+    assert result.exit_code == 2
+    assert "stability.y" in result.stderr
+
+
+# ------------------------------------------------------------ acceptance: three commands
+@pytest.mark.parametrize(
+    ("command", "extra", "check"),
+    [
+        ("simulate", SMALL, "time_response.csv"),
+        ("stability", STABILITY_SMALL, "stability_chart.nc"),
+        ("response", RESPONSE_SMALL, "frequency_response.csv"),
+    ],
+)
+def test_soft_spring_case_in_three_commands(tmp_path, command, extra, check):
+    case = tmp_path / "case.toml"
+    case.write_text(EXAMPLE.read_text().replace('stiffness = "12 N/mm"', 'stiffness = "8 N/mm"'))
+    result = run(command, case, *extra, "--out", tmp_path / "out", "--json")
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    assert doc["parameters"]["system"]["stiffness"] == {
+        "value": 8000.0,
+        "unit": "N/m",
+        "from": str(case),
+    }
+    assert doc["derived"]["omega0"]["value"] == pytest.approx(_omega0_by_hand(8e3), rel=1e-12)
+    assert (tmp_path / "out" / check).stat().st_size > 0
