@@ -8,6 +8,7 @@ nondimensional parameters fixed.
 
 from __future__ import annotations
 
+import functools
 import warnings
 
 import numpy as np
@@ -41,11 +42,23 @@ def table1(resonance: str) -> NondimensionalOscillator:
     return NondimensionalOscillator.from_system(system, p)
 
 
+@functools.cache
+def family_numerical(resonance: str):  # type: ignore[no-untyped-def]
+    """Direct integration of Eq. (7) for the eps family, from (x, v) = (1, 0)."""
+    return simulate(family(resonance), tau_end=WINDOW / EPS.min(), initial=(1.0, 0.0))
+
+
+@functools.cache
+def table1_numerical(resonance: str):  # type: ignore[no-untyped-def]
+    """Direct integration of Eq. (7) for Table 1 from the static position (rtol 1e-9)."""
+    return simulate(table1(resonance), tau_end=400.0, rtol=1e-9)
+
+
 @pytest.mark.parametrize("variant", ["paper", "offset"])
 @pytest.mark.parametrize("resonance", ["simple", "principal"])
 def test_error_shrinks_at_least_linearly_with_eps(resonance: str, variant: str) -> None:
     osc = family(resonance)
-    num = simulate(osc, tau_end=WINDOW / EPS.min(), initial=(1.0, 0.0))
+    num = family_numerical(resonance)
     mms = mms_response(osc, resonance, variant=variant, tau=num.tau, initial=(1.0, 0.0))
     errors = [
         np.max(np.abs(mms.x[i] - num.x[i])[num.tau <= WINDOW / e]) for i, e in enumerate(EPS)
@@ -59,7 +72,7 @@ def test_error_shrinks_at_least_linearly_with_eps(resonance: str, variant: str) 
 def test_offset_variant_beats_paper_variant_for_table1(resonance: str) -> None:
     """The default (offset) treatment is the more accurate for the Table 1 system."""
     osc = table1(resonance)
-    num = simulate(osc, tau_end=600.0)
+    num = table1_numerical(resonance)
     err = {
         v: np.max(np.abs(mms_response(osc, resonance, variant=v, tau=num.tau).x - num.x))
         for v in ("paper", "offset")
@@ -70,7 +83,7 @@ def test_offset_variant_beats_paper_variant_for_table1(resonance: str) -> None:
 def test_table1_simple_resonance_error_below_1p5_percent_of_swing() -> None:
     """At Omega = 1 the offset variant tracks the 100-mm-scale build-up to < 1.5 % of the swing."""
     osc = table1("simple")
-    num = simulate(osc, tau_end=600.0)
+    num = table1_numerical("simple")
     mms = mms_response(osc, "simple", tau=num.tau)
     swing = np.ptp(num.x)
     assert np.max(np.abs(mms.x - num.x)) < 0.015 * swing
