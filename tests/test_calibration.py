@@ -127,6 +127,7 @@ def _coverage(P, x, noise):
     F0 = np.asarray(TABLE1.force(x, P))
     hits = np.zeros(5)
     mean_hits = 0
+    rejections = 0
     x_new, P_new = 0.017, 63e3
     F_new = float(TABLE1.force(x_new, P_new))
     for seed in range(N_SEEDS):
@@ -135,7 +136,9 @@ def _coverage(P, x, noise):
         hits += (fit.intervals[:, 0] <= TRUE) & (fit.intervals[:, 1] >= TRUE)
         lo, hi = fit.confidence_band(x_new, P_new)
         mean_hits += int(lo <= F_new <= hi)
-    return hits / N_SEEDS, mean_hits / N_SEEDS
+        lof = fit.lack_of_fit
+        rejections += int(lof is not None and lof.p_value < 0.05)
+    return hits / N_SEEDS, mean_hits / N_SEEDS, rejections / N_SEEDS
 
 
 @pytest.fixture(scope="module")
@@ -169,6 +172,40 @@ def test_confidence_band_of_the_model_force_covers_95_percent(
 ):
     rate = {"grid": coverage_grid, "few points": coverage_few_points}[case][1]
     assert abs(rate - 0.95) <= 3 * SIGMA_COVERAGE
+
+
+def test_lack_of_fit_test_rejects_correct_data_5_percent_of_the_time(coverage_grid):
+    # Under Eq. (2) with Gaussian noise the F statistic has the F distribution, so a 5 %
+    # test rejects with probability 0.05 (binomial sigma over 400 seeds: 0.0109; 3 sigma).
+    assert abs(coverage_grid[2] - 0.05) <= 3 * math.sqrt(0.05 * 0.95 / N_SEEDS)
+
+
+@pytest.mark.parametrize(
+    "extra",
+    [
+        pytest.param(lambda P, x: 2e5 * x**2, id="force curved in x (200 N at x = 30 mm)"),
+        pytest.param(lambda P, x: 5e-9 * P**2, id="offset quadratic in P (50 N at 100 kPa)"),
+    ],
+)
+def test_lack_of_fit_detects_a_force_law_unlike_eq2(extra):
+    # Departures from Eq. (2) of 6-20 N after the best refit, many times the 1 N noise:
+    # the F test must reject firmly.
+    P, x = grid()
+    F = TABLE1.force(x, P) + extra(P, x) + np.random.default_rng(2).normal(0.0, 1.0, P.size)
+    fit = fit_muscle(P, x, F, lmax=LMAX)
+    assert fit.lack_of_fit.p_value < 1e-6
+    assert "lack of fit" in fit.summary()
+
+
+@pytest.mark.parametrize("design", ["noise-free", "scattered pressures"])
+def test_lack_of_fit_is_none_where_undefined(design):
+    if design == "noise-free":
+        P, x = grid()
+        F = TABLE1.force(x, P)
+    else:
+        P, x = scattered()
+        F = TABLE1.force(x, P) + 1.0
+    assert fit_muscle(P, x, F, lmax=LMAX).lack_of_fit is None
 
 
 # ---------------------------------------------------------------------- sampling

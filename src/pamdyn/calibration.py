@@ -62,6 +62,7 @@ __all__ = [
     "CONSTANT_UNITS",
     "ILL_CONDITIONED",
     "CalibrationWarning",
+    "LackOfFit",
     "MuscleData",
     "MuscleFit",
     "QuantityInterval",
@@ -156,6 +157,87 @@ def _check_level(level: float) -> float:
     return lv
 
 
+@dataclass(frozen=True, slots=True, kw_only=True)
+class LackOfFit:
+    r"""F test of Eq. (2) against a richer model that contains it.
+
+    The richer model fits, at each distinct pressure separately, a polynomial of
+    degree `degree` in x (1: a line, 2: a parabola).  Eq. (2) is such a line at
+    every pressure, with slope and offset tied to P by the quadratic and linear
+    laws, so the two models are nested and
+
+    .. math::
+
+        F = rac{(\mathrm{SSE}_{(2)} - \mathrm{SSE}_{rich})/(k - 5)}
+                 {\mathrm{SSE}_{rich}/(n - k)}
+
+    follows the F distribution with :math:`(k - 5, n - k)` degrees of freedom if
+    Eq. (2) is right (Gaussian errors).  A small `p_value` means the data
+    depend on pressure (or, with degree 2, on x) in a way Eq. (2) cannot follow;
+    its intervals are then not to be trusted.
+
+    Attributes
+    ----------
+    statistic : float
+        The F statistic.
+    p_value : float
+        :math:`P(F_{k-5,\,n-k} \ge 	ext{statistic})`.
+    dof_model, dof_residual : int
+        :math:`k - 5` and :math:`n - k`.
+    degree : int
+        Degree in x of the per-pressure polynomials.
+    """
+
+    statistic: float
+    p_value: float
+    dof_model: int
+    dof_residual: int
+    degree: int
+
+    def __str__(self) -> str:
+        shape = "line" if self.degree == 1 else "parabola"
+        return (
+            f"lack of fit against a separate {shape} in x at each pressure: F = "
+            f"{self.statistic:.3g} on ({self.dof_model}, {self.dof_residual}) degrees of "
+            f"freedom, p = {self.p_value:.3g} (small p: Eq. (2) does not describe these data)"
+        )
+
+
+def _lack_of_fit(P: _FloatArray, x: _FloatArray, F: _FloatArray, sse: float) -> LackOfFit | None:
+    """F test of Eq. (2) against per-pressure polynomials in x, or None if not possible."""
+    span = float(np.max(np.abs(P))) or 1.0
+    keys = np.round(P / span, 9)
+    groups = [np.flatnonzero(keys == k) for k in np.unique(keys)]
+    distinct_x = min(_distinct(x[g]) for g in groups)
+    degree = min(2, distinct_x - 1)
+    if degree < 1:
+        return None
+    k = len(groups) * (degree + 1)
+    n = F.size
+    if k <= 5 or n - k < 1:
+        return None
+    sse_rich = 0.0
+    xs = float(np.max(np.abs(x))) or 1.0
+    for g in groups:
+        V = np.vander(x[g] / xs, degree + 1)
+        coef, *_ = np.linalg.lstsq(V, F[g], rcond=None)
+        res = F[g] - V @ coef
+        sse_rich += float(res @ res)
+    if sse_rich <= n * (1e-10 * float(np.max(np.abs(F)))) ** 2:  # noise-free: undefined
+        return None
+    from scipy import stats
+
+    d1, d2 = k - 5, n - k
+    stat = max(sse - sse_rich, 0.0) / d1 / (sse_rich / d2)
+    return LackOfFit(
+        statistic=stat,
+        p_value=float(stats.f.sf(stat, d1, d2)),
+        dof_model=d1,
+        dof_residual=d2,
+        degree=degree,
+    )
+
+
 # ----------------------------------------------------------------------- the record
 @dataclass(frozen=True, slots=True, kw_only=True)
 class MuscleFit:
@@ -201,6 +283,9 @@ class MuscleFit:
         Identifiability warnings (also issued as `CalibrationWarning`).
     source : str
         Where the data came from (a path, or ``"<arrays>"``).
+    lack_of_fit : LackOfFit or None
+        F test of Eq. (2) against a richer model (see `LackOfFit`); None where
+        the design does not allow it.
     """
 
     constants: _FloatArray
@@ -223,6 +308,7 @@ class MuscleFit:
     n_displacements: int
     warnings: tuple[str, ...] = field(default=())
     source: str = "<arrays>"
+    lack_of_fit: LackOfFit | None = None
 
     def __post_init__(self) -> None:
         if self.constants.shape != (5,) or self.covariance.shape != (5, 5):
@@ -413,6 +499,8 @@ class MuscleFit:
                 f"#   {name} in [{lo:.6g}, {hi:.6g}] {unit}"
                 f" (standard error {self.standard_errors[i] * f:.3g} {unit})"
             )
+        if self.lack_of_fit is not None:
+            lines.append(f"# {self.lack_of_fit}")
         lines.extend(f"# warning: {w}" for w in self.warnings)
         lines.append("[muscle]")
         for i, name in enumerate(CONSTANT_NAMES):
@@ -475,6 +563,14 @@ class MuscleFit:
                 "value": [float(self.displacement.min()), float(self.displacement.max())],
                 "unit": "m",
             },
+            "lack_of_fit": None
+            if self.lack_of_fit is None
+            else {
+                "statistic": self.lack_of_fit.statistic,
+                "p_value": self.lack_of_fit.p_value,
+                "dof": [self.lack_of_fit.dof_model, self.lack_of_fit.dof_residual],
+                "degree_in_x": self.lack_of_fit.degree,
+            },
             "warnings": list(self.warnings),
         }
 
@@ -503,6 +599,8 @@ class MuscleFit:
             f"({self.dof} degrees of freedom), condition number {self.condition_number:.3g} "
             "(unit-norm columns)"
         )
+        if self.lack_of_fit is not None:
+            lines.append(f"  {self.lack_of_fit}")
         lines.extend(f"  warning: {w}" for w in self.warnings)
         return "\n".join(lines)
 
@@ -690,6 +788,7 @@ def fit_muscle(
         n_displacements=nx,
         warnings=tuple(notes),
         source=source,
+        lack_of_fit=_lack_of_fit(P, x, F, sse),
     )
 
 
