@@ -512,6 +512,11 @@ class SteadyState:
         return self._mm(self.minimum)
 
     @property
+    def coefficients(self) -> _ComplexArray:
+        r"""Alias of `harmonics`: :math:`c_0 \dots c_K` (for `pamdyn.metrics.fourier_measures`)."""
+        return self.harmonics
+
+    @property
     def harmonic_amplitudes(self) -> _FloatArray:
         r"""Amplitude of each harmonic: :math:`c_0` for k = 0, :math:`2|c_k|` for k >= 1.
 
