@@ -677,7 +677,7 @@ def fit_muscle(
     freedom (``scipy.stats.t``).  They are exact if the force errors are
     independent, Gaussian and of equal variance and the pressure and
     displacement are known exactly (no errors-in-variables); look at the
-    residuals (`pamdyn.plotting.calibration.plot_residuals`) to check.
+    residuals (`pamdyn.plotting.calibration.plot_fit_residuals`) to check.
 
     Examples
     --------
@@ -707,7 +707,7 @@ def fit_muscle(
     if nP < 3:
         raise ValueError(
             f"`pressure` must take at least 3 distinct values to identify c1, c2, c3 "
-            f"(a quadratic in P); got {nP} ({', '.join(f'{v:g} Pa' for v in np.unique(P))}). "
+            f"(a quadratic in P); got {nP} ({', '.join(f'{v:g} Pa' for v in np.unique(P)[:5])}). "
             "Measure at more pressures."
         )
     if nx < 2:
