@@ -133,8 +133,7 @@ class SweepModel:
     n : int
         Number of points.
     cache : dict
-        Scratch space that outputs may share within one chunk (e.g. a Floquet
-        result computed once for two outputs).
+        Scratch space that outputs may share within one chunk.
     """
 
     parameters: Mapping[str, _FloatArray | float]
@@ -516,12 +515,9 @@ def _transient(
     }
 
 
-def _stability(model: SweepModel) -> dict[str, ArrayLike]:
+def _stability(model: SweepModel, *, rtol: float, method: str) -> dict[str, ArrayLike]:
     floquet = importlib.import_module("pamdyn.floquet")
-    res = model.cache.get("floquet")
-    if res is None:
-        res = floquet.floquet_analysis(model.oscillator)
-        model.cache["floquet"] = res
+    res = floquet.floquet_analysis(model.oscillator, rtol=rtol, method=method)
     return {
         "stable": res.stable,
         "max_abs_multiplier": res.max_abs_multiplier,
@@ -636,6 +632,7 @@ register_output(
         ),
         compute=_stability,
         requires=("pamdyn.floquet",),
+        defaults={"rtol": 1e-6, "method": "auto"},
     )
 )
 register_output(

@@ -537,7 +537,7 @@ class SweepSpec:
     Raises
     ------
     ValueError
-        For unknown parameters or outputs, a parameter both varied and fixed,
+        For unknown parameters, outputs or output options, a parameter both varied and fixed,
         exclusive parameters given together (``mu`` and ``c``; ``frequency_ratio``
         and ``frequency_hz``), or values out of range.
 
@@ -592,6 +592,8 @@ class SweepSpec:
             raise ValueError(
                 f"`options` given for {unknown[0]!r}, which is not in `outputs` {outputs}."
             )
+        for name in outputs:
+            get_output(name).options(self.options.get(name))  # raises for unknown options
         object.__setattr__(self, "options", {k: dict(v) for k, v in self.options.items()})
         size = int(self.chunk_size)
         if size != self.chunk_size or size < 1:
