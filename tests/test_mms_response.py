@@ -160,7 +160,8 @@ def test_family_broadcasts() -> None:
     ({"resonance": "simple", "variant": "exact", "tau_end": 1.0}, "variant"),
     ({"resonance": "simple"}, "tau_end"),
     ({"resonance": "simple", "tau_end": 1.0, "tau": np.arange(3.0)}, "tau"),
-    ({"resonance": "simple", "tau_end": 1.0, "initial": "rest", "slow_initial": (1, 0)}, "slow_initial"),
+    ({"resonance": "simple", "tau_end": 1.0, "initial": "rest", "slow_initial": (1, 0)},
+     "slow_initial"),
     ({"resonance": "simple", "tau_end": 1.0, "slow_initial": (-1.0, 0.0)}, "a0"),
 ])  # fmt: skip
 def test_bad_arguments_raise(kwargs: dict[str, object], match: str) -> None:

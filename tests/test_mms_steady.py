@@ -13,10 +13,10 @@ import functools
 
 import numpy as np
 import pytest
-from _mms_reference import harmonic, spectral_radius
 
 from pamdyn import NondimensionalOscillator, PAMSystem, simulate
 from pamdyn.mms import fixed_points, frequency_response_mms
+from test_mms_reference import harmonic, spectral_radius
 
 BASE = {"mu": 0.5, "p1": 1.0, "p2": 0.5, "f1": 1.0, "f2": -0.5}
 
@@ -74,7 +74,9 @@ def test_simple_fixed_point_mean(eps: float, sigma: float, variant: str) -> None
     )
 
 
-@pytest.mark.parametrize(("eps", "sigma"), [(e, s) for e in (0.1, 0.05) for s in SIGMAS["principal"]])
+@pytest.mark.parametrize(
+    ("eps", "sigma"), [(e, s) for e in (0.1, 0.05) for s in SIGMAS["principal"]]
+)
 def test_principal_trivial_state_and_forced_harmonic(eps: float, sigma: float) -> None:
     """Outside the tongue a = 0; the Omega harmonic of x is eps |c1| / 3 (corrected Eq. 14)."""
     osc, num = steady("principal", eps, sigma)
@@ -154,6 +156,8 @@ def test_frequency_response_flags_the_p2_tongue() -> None:
 
 
 def test_frequency_response_needs_scalar_oscillator() -> None:
-    osc = NondimensionalOscillator(eps=0.1, mu=0.1, p1=0.0, p2=0.0, f1=0.0, f2=-0.1, Omega=[1.0, 1.01])
+    osc = NondimensionalOscillator(
+        eps=0.1, mu=0.1, p1=0.0, p2=0.0, f1=0.0, f2=-0.1, Omega=[1.0, 1.01]
+    )
     with pytest.raises(ValueError, match="scalar"):
         frequency_response_mms(osc)

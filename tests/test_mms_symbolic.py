@@ -87,7 +87,9 @@ def test_effective_forcing_equals_substitution_into_eq7(
     vals = subs_for(d, point)
     fo = effective_forcing(oscillator(resonance, point), variant)
     for name, coded in (("offset", fo.offset), ("c0", fo.c0), ("c1", fo.c1), ("c2", fo.c2)):
-        assert float(coded) == pytest.approx(float(sp.sympify(d.forcing[name]).subs(vals)), abs=1e-14)
+        assert float(coded) == pytest.approx(
+            float(sp.sympify(d.forcing[name]).subs(vals)), abs=1e-14
+        )
 
 
 @pytest.mark.parametrize(("resonance", "variant", "index"), CASES)
@@ -152,7 +154,7 @@ def test_basis_derivatives_equal_symbolic_derivative(resonance: str, index: int)
     pytest.param(r, i, id=f"{r}-{i}") for r in ("simple", "principal") for i in range(5)
 ])  # fmt: skip
 def test_second_order_hill_block_equals_derivation(resonance: str, index: int) -> None:
-    """The reduced Hill determinant (L - u)^2 + 4 eps^2 mu^2 u - K^2 equals det of SymPy's block."""
+    """(L - u)^2 + 4 eps^2 mu^2 u - K^2 (coded) equals det of SymPy's reduced Hill block."""
     point = random_points(5)[index]
     d = derivation(resonance, "paper", 2)
     s = d.symbols
@@ -189,8 +191,10 @@ def test_paper_eq10_lacks_eps_on_p2_term() -> None:
     """Erratum: in Eq. (10) the p2 cos 2 gamma term must carry the same factor eps as sigma."""
     d = derivation("simple", "paper")
     s = d.symbols
-    corrected = s["sigma"] - s["p2"] / 4 * sp.cos(2 * s["gamma"]) + s["c1"] / (2 * s["a"]) * sp.sin(
-        s["gamma"]
+    corrected = (
+        s["sigma"]
+        - s["p2"] / 4 * sp.cos(2 * s["gamma"])
+        + s["c1"] / (2 * s["a"]) * sp.sin(s["gamma"])
     )
     assert sp.simplify(d.polar[1] - corrected) == 0
 

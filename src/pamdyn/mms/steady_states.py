@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike
 
 from pamdyn import _validate
 from pamdyn._validate import ModelValidityWarning
-from pamdyn.mms._common import FloatArray, check_variant
+from pamdyn.mms._common import DETUNING_LIMIT, FloatArray, check_variant
 from pamdyn.mms.slow_flow import SlowFlow, slow_flow
 from pamdyn.oscillator import NondimensionalOscillator
 
@@ -253,7 +253,8 @@ def frequency_response_mms(
         Eq. (7) with scalar coefficients (its `Omega` is replaced).
     Omega : array_like, shape (n,), optional
         Frequency ratios; default ``n_points`` values over
-        :math:`|\Omega - 1| \le 15\varepsilon\max(\mu, |p_2|/4)`.
+        :math:`|\Omega - 1| \le 8\varepsilon\max(\mu, |p_2|/4)` (at most
+        0.95 `DETUNING_LIMIT`).
     variant : {"offset", "paper"}, optional
         Treatment of the static offset (:math:`c_1 = f_2 - \varepsilon p_1 f_1`
         or :math:`f_2`).
@@ -278,7 +279,8 @@ def frequency_response_mms(
         )
     if Omega is None:
         n = int(_validate.positive("n_points", n_points))
-        half = 15.0 * float(osc.eps) * max(float(osc.mu), abs(float(osc.p2)) / 4.0, 1e-3)
+        width = float(osc.eps) * max(float(osc.mu), abs(float(osc.p2)) / 4.0, 1e-3)
+        half = min(8.0 * width, 0.95 * DETUNING_LIMIT)
         W = np.linspace(1.0 - half, 1.0 + half, n)
     else:
         W = np.asarray(_validate.positive("Omega", Omega), dtype=np.float64).reshape(-1)
