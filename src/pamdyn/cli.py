@@ -1103,6 +1103,285 @@ def _stability_figure(
         plt.close(fig)
 
 
+@app.command(
+    epilog=_examples(
+        "pamdyn sweep examples/sweep.toml --out results",
+        "pamdyn sweep examples/sweep.toml --out results --resume    # after an interruption",
+        "pamdyn sweep examples/sweep.toml --executor processes --overwrite",
+        "pamdyn sweep examples/sweep.toml --set chunk_size=256 --set fixed.mu=0.1 --json",
+    ),
+)
+def sweep(
+    sweep_file: Annotated[
+        Path,
+        typer.Argument(help="TOML sweep file (see docs/howto/sweeps.md).", metavar="SWEEP.toml"),
+    ],
+    set_: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--set",
+            "-s",
+            metavar="KEY=VALUE",
+            help="Override a sweep-file key, e.g. --set fixed.mu=0.1 or --set chunk_size=256.",
+            show_default=False,
+        ),
+    ] = None,
+    out: OutOpt = Path("pamdyn-out"),
+    executor: Annotated[
+        str,
+        typer.Option(
+            help="Where to compute: serial, processes (all cores), dask (local cluster) or a "
+            "Dask scheduler address tcp://host:8786."
+        ),
+    ] = "serial",
+    resume: Annotated[
+        bool, typer.Option("--resume", help="Continue an interrupted sweep in --out.")
+    ] = False,
+    overwrite: Annotated[
+        bool, typer.Option("--overwrite", help="Delete an existing sweep in --out and restart.")
+    ] = False,
+    json_: JsonOpt = False,
+    quiet: QuietOpt = False,
+    debug: DebugOpt = False,
+) -> None:
+    """Parameter sweep: grids or samples of parameters, resumable, on all cores or Dask.
+
+    Reads the sweep file (pamdyn.sweep.specfile), computes it chunk by chunk
+    with pamdyn.sweep.run_sweep and writes <SWEEP>.nc (one labelled NetCDF
+    dataset, every variable with its units, a status per point) and
+    <SWEEP>.json (summary).  Finished chunks are kept in <SWEEP>.nc.parts/, so
+    an interrupted sweep continues with --resume.
+    """
+    with _handled(debug):
+        import tomllib
+
+        from pamdyn.config import CaseError, apply_overrides
+
+        if resume and overwrite:
+            raise _BadInputError("give at most one of --resume and --overwrite")
+        if executor not in ("serial", "processes", "dask") and "://" not in executor:
+            raise _BadInputError(
+                "--executor: expected serial, processes, dask or a scheduler address such as "
+                f"tcp://host:8786; got {executor!r}"
+            )
+        try:
+            data = tomllib.loads(sweep_file.read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise CaseError(str(sweep_file), "", "no such sweep file") from None
+        except IsADirectoryError:
+            raise CaseError(str(sweep_file), "", "is a directory, not a sweep file") from None
+        except UnicodeDecodeError:
+            raise CaseError(str(sweep_file), "", "is not UTF-8 text") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise CaseError(str(sweep_file), "", f"is not valid TOML: {exc}") from None
+        from pamdyn.sweep.specfile import parse_sweep_spec
+
+        spec = parse_sweep_spec(apply_overrides(data, set_ or ()), source=str(sweep_file))
+        outdir = _out_dir(out)
+        target = outdir / f"{sweep_file.stem}.nc"
+        from pamdyn.sweep import run_sweep
+
+        with (
+            _record_warnings() as caught,
+            _progress(f"sweep of {spec.n_points} points", quiet) as update,
+        ):
+            warnings.simplefilter("always")
+            try:
+                dataset = run_sweep(
+                    spec,
+                    target,
+                    executor=executor,
+                    resume=resume,
+                    overwrite=overwrite,
+                    progress=update,
+                )
+            except FileExistsError as exc:
+                raise _BadInputError(
+                    f"{target} already exists: pass --resume to continue that sweep or "
+                    "--overwrite to start again"
+                ) from exc
+        messages = _unique([str(w.message) for w in caught])
+        status = np.asarray(dataset["status"].values).reshape(-1)
+        variables = {
+            name: {
+                "unit": str(var.attrs.get("units", "")) or "1",
+                "long_name": str(var.attrs.get("long_name", "")),
+                "dims": list(var.dims),
+            }
+            for name, var in dataset.data_vars.items()
+        }
+        meanings = json.loads(str(dataset["status"].attrs.get("status_meanings", "{}")))
+        summary: dict[str, Any] = {
+            "title": spec.title,
+            "points": int(spec.n_points),
+            "chunks": int(spec.n_chunks),
+            "outputs": list(spec.outputs),
+            "executor": executor,
+            "status_counts": {
+                meanings.get(str(code), str(code)): int(np.count_nonzero(status == code))
+                for code in sorted(set(status.tolist()))
+            },
+            "variables": variables,
+            "coordinates": {
+                name: {"unit": str(c.attrs.get("units", "")) or "1", "size": int(c.size)}
+                for name, c in dataset.coords.items()
+            },
+        }
+        from pamdyn import io
+
+        document = {
+            "source": str(sweep_file),
+            "overrides": list(set_ or ()),
+            "analysis": "sweep",
+            "summary": summary,
+            "warnings": messages,
+        }
+        summary_path = target.with_suffix(".json")
+        document["files"] = [str(target), str(summary_path)]
+        io.write_json(summary_path, document)
+        if json_:
+            _print_json(document)
+        elif not quiet:
+            counts = ", ".join(f"{n} {k}" for k, n in summary["status_counts"].items())
+            typer.echo(
+                f"sweep: {spec.n_points} points in {spec.n_chunks} chunks, outputs "
+                f"{', '.join(spec.outputs)}; {counts}"
+            )
+            for f in document["files"]:
+                typer.echo(f"  wrote {f}")
+        _report_warnings(messages, quiet)
+
+
+@app.command(
+    epilog=_examples(
+        "pamdyn fit examples/data/synthetic_muscle.csv --lmax '74 mm' --out calib",
+        "pamdyn fit rig.csv --lmax '74 mm' --reference-length '80 mm' --convention contraction",
+        "pamdyn fit data.csv --case case.toml --json      # lmax from the case file",
+        "pamdyn case show calib/muscle.toml               # the fitted muscle as a case",
+    ),
+)
+def fit(
+    data_file: Annotated[
+        Path,
+        typer.Argument(
+            help="CSV of measured muscle forces, units in the header (docs/howto/calibrate.md).",
+            metavar="DATA.csv",
+        ),
+    ],
+    lmax: Annotated[
+        str | None,
+        typer.Option(
+            help="Maximum muscle length, e.g. '74 mm'. Default: muscle.lmax of the case.",
+            show_default=False,
+        ),
+    ] = None,
+    reference_length: Annotated[
+        str | None,
+        typer.Option(
+            help="For length data: the muscle length at x = 0, e.g. '80 mm'.", show_default=False
+        ),
+    ] = None,
+    convention: Annotated[
+        str | None,
+        typer.Option(help="For length data: extension or contraction.", show_default=False),
+    ] = None,
+    level: Annotated[float, typer.Option(help="Confidence level of the intervals.")] = 0.95,
+    case_file: Annotated[
+        Path | None,
+        typer.Option("--case", help="Case file whose muscle.lmax is the default --lmax."),
+    ] = None,
+    set_: SetOpt = None,
+    out: OutOpt = Path("pamdyn-out"),
+    fmt: FormatOpt = None,
+    no_plot: NoPlotOpt = False,
+    json_: JsonOpt = False,
+    quiet: QuietOpt = False,
+    debug: DebugOpt = False,
+) -> None:
+    """Fit the muscle constants c1, c2, c3, d1, d2 of Eq. (2) to measured forces.
+
+    Least squares with standard errors and confidence intervals
+    (pamdyn.calibration.fit_muscle_csv).  Writes muscle.toml (a [muscle]
+    section for a case file, with the statistics as comments), muscle_fit.json
+    (estimates, intervals, fit statistics) and muscle_fit.png (data and fitted
+    force against pressure, and the residuals).
+    """
+    with _handled(debug):
+        formats = _formats(fmt)
+        if convention is not None and convention not in ("extension", "contraction"):
+            raise _BadInputError(
+                f"--convention: expected extension or contraction; got {convention!r}"
+            )
+        if not 0.0 < level < 1.0:
+            raise _BadInputError(f"--level: must be between 0 and 1; got {level!r}")
+        from pamdyn import units
+
+        if lmax is None:
+            case = _load(case_file, set_)
+            lmax_m = float(case.system.muscle.lmax)
+        else:
+            try:
+                lmax_m = units.parse_quantity(lmax, "length")
+            except units.UnitError as exc:
+                raise _BadInputError(f"--lmax: {exc}") from None
+            if not lmax_m > 0:
+                raise _BadInputError(f"--lmax: must be > 0 m; got {lmax!r}")
+        outdir = _out_dir(out)
+        from pamdyn.calibration import fit_muscle_csv
+
+        with _record_warnings() as caught:
+            warnings.simplefilter("always")
+            result = fit_muscle_csv(
+                data_file,
+                lmax=lmax_m,
+                reference_length=reference_length,
+                convention=convention,  # type: ignore[arg-type]
+                level=level,
+            )
+        messages = _unique([str(w.message) for w in caught])
+        from pamdyn import io
+
+        document: dict[str, Any] = {
+            "source": str(data_file),
+            "analysis": "fit",
+            "summary": result.to_dict(),
+            "text": result.summary(),
+            "warnings": messages,
+        }
+        files = [io.write_text(outdir / "muscle.toml", result.to_case_fragment())]
+        if not no_plot:
+            files += _fit_figure(result, outdir / "muscle_fit", formats)
+        files.append(outdir / "muscle_fit.json")
+        document["files"] = [str(f) for f in files]
+        io.write_json(outdir / "muscle_fit.json", document)
+        if json_:
+            _print_json(document)
+        elif not quiet:
+            typer.echo(result.summary())
+            for f in files:
+                typer.echo(f"  wrote {f}")
+        _report_warnings(messages, quiet)
+
+
+def _fit_figure(result: Any, stem: Path, formats: tuple[str, ...]) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pamdyn import io
+    from pamdyn.plotting.calibration import plot_fit_residuals, plot_muscle_fit
+
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+    try:
+        plot_muscle_fit(result, ax=ax1)
+        plot_fit_residuals(result, ax=ax2)
+        fig.suptitle(f"Eq. (2) fitted to {result.source}", fontsize="medium")
+        return [io.write_figure(stem.with_suffix(f".{f}"), fig, dpi=150) for f in formats]
+    finally:
+        plt.close(fig)
+
+
 def main(argv: list[str] | None = None) -> None:
     """Run the ``pamdyn`` command line (the console-script entry point)."""
     app(args=argv, prog_name="pamdyn")

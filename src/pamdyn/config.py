@@ -50,6 +50,7 @@ __all__ = [
     "CaseError",
     "Key",
     "SimulationOptions",
+    "apply_overrides",
     "derived_parameters",
     "load_case",
     "parse_override",
@@ -91,7 +92,7 @@ class CaseError(ValueError):
         self.source = source
         self.key = key
         self.problem = problem
-        where = f"{source}: {key}" if key else source
+        where = source if not key or source == f"--set {key}" else f"{source}: {key}"
         super().__init__(f"{where}: {problem}")
 
 
@@ -427,6 +428,46 @@ def parse_override(text: str) -> tuple[str, str, object]:
     except tomllib.TOMLDecodeError:
         value = raw
     return section, key, value
+
+
+def apply_overrides(
+    data: Mapping[str, Any], overrides: Sequence[str], *, source: str = "--set"
+) -> dict[str, Any]:
+    """Return a copy of a parsed TOML document with ``a.b.c=value`` overrides applied.
+
+    For files other than case files (e.g. sweep files), whose keys may be nested
+    to any depth or sit at the top level.  Values are read as in `parse_override`.
+
+    Raises
+    ------
+    CaseError
+        If an override is not ``path=value``, or its path runs through a value
+        that is not a table.
+    """
+    import copy
+
+    out: dict[str, Any] = copy.deepcopy(dict(data))
+    for text in overrides:
+        name, sep, raw = text.partition("=")
+        path = [part.strip() for part in name.split(".")]
+        if not sep or not all(path):
+            raise CaseError(source, name or text, f"expected key=value or a.b=value; got {text!r}")
+        if raw.strip() == "":
+            raise CaseError(source, name.strip(), "has no value after '='")
+        try:
+            value: object = tomllib.loads(f"v = {raw.strip()}")["v"]
+        except tomllib.TOMLDecodeError:
+            value = raw.strip()
+        node = out
+        for i, part in enumerate(path[:-1]):
+            child = node.setdefault(part, {})
+            if not isinstance(child, dict):
+                raise CaseError(
+                    source, ".".join(path[: i + 1]), f"is a value, not a table; got {child!r}"
+                )
+            node = child
+        node[path[-1]] = value
+    return out
 
 
 # ----------------------------------------------------------------- resolving
