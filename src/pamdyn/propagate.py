@@ -244,8 +244,10 @@ def _propagate_one_period_group(
     for j in range(1, n_max + 1):  # y((j+1)T) = M y(jT) + b: powers of the monodromy
         y = np.einsum("nij,nj->ni", M, y) + bvec
         starts[:, j] = y
-    state = np.einsum("njik,njk->nji", Phi[:, inv], starts[:, nper]) + yp[:, inv]
-    return state[..., 0], state[..., 1], 0, pm.message
+    y_start = starts[:, nper]  # (n, J, 2): the state at the start of each sample's period
+    x = Phi[:, inv, 0, 0] * y_start[..., 0] + Phi[:, inv, 0, 1] * y_start[..., 1] + yp[:, inv, 0]
+    v = Phi[:, inv, 1, 0] * y_start[..., 0] + Phi[:, inv, 1, 1] * y_start[..., 1] + yp[:, inv, 1]
+    return x, v, 0, pm.message
 
 
 def propagate(

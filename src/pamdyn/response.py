@@ -404,6 +404,11 @@ def frequency_response(
     P0 = float(_validate.nonnegative("amplitude", amplitude, "Pa"))
     base_p = sys_.tuned_pressure(mean=Pm, amplitude=P0, frequency_ratio=1.0)
     base = NondimensionalOscillator.from_system(sys_, base_p, eps=eps)
+    if base.shape != ():
+        raise ValueError(
+            "`system` must have scalar parameters for a frequency response (one curve); got "
+            f"parameter shape {base.shape}. Call `frequency_response` once per system."
+        )
     e = float(np.asarray(base.eps))
     if frequency_ratio is None:
         W = frequency_grid(
