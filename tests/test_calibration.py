@@ -285,6 +285,13 @@ def test_two_displacements_warn_that_linearity_is_not_tested():
         fit_muscle(P, x, TABLE1.force(x, P), lmax=LMAX)
 
 
+def test_displacements_longer_than_lmax_warn_of_a_unit_slip():
+    # displacements written in mm but read as m would be 1000 times too long
+    P, x = grid()
+    with pytest.warns(CalibrationWarning, match="exceed lmax = 74 mm"):
+        fit_muscle(P, x * 1e3, TABLE1.force(x, P), lmax=LMAX)
+
+
 def test_a_narrow_pressure_range_far_from_zero_is_ill_conditioned():
     # 500-501 kPa: the columns 1, P and P^2 (times x) are nearly parallel.
     P, x = grid(5, 5)

@@ -664,8 +664,9 @@ def fit_muscle(
     CalibrationWarning
         If the scaled design matrix has a condition number above
         `ILL_CONDITIONED`, or there are exactly 3 distinct pressures (the
-        quadratic in P is then interpolated, not tested) or exactly 2 distinct
-        displacements (linearity in x is not tested).
+        quadratic in P is then interpolated, not tested), exactly 2 distinct
+        displacements (linearity in x is not tested), or a displacement larger
+        than `lmax` (usually a unit slip).
 
     Notes
     -----
@@ -721,6 +722,12 @@ def fit_muscle(
         notes.append(
             "only 3 distinct pressures: the quadratic in P passes through them exactly, so "
             "the data cannot test the quadratic law of Eq. (2); measure at 4 or more"
+        )
+    if float(np.max(np.abs(x))) > lm:
+        notes.append(
+            f"displacements up to {float(np.max(np.abs(x))) * 1e3:.4g} mm exceed lmax = "
+            f"{lm * 1e3:.4g} mm, the maximum muscle length of Eq. (2): check the units of the "
+            "displacement column and the value of lmax"
         )
     if nx == 2:
         notes.append(
