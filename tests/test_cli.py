@@ -60,7 +60,17 @@ def api_oscillator(k=12e3, ratio=1.0):
 # ------------------------------------------------------------------------ help
 @pytest.mark.parametrize(
     "args",
-    [[], ["simulate"], ["case"], ["case", "show"], ["steady"]],
+    [
+        [],
+        ["simulate"],
+        ["case"],
+        ["case", "show"],
+        ["steady"],
+        ["response"],
+        ["stability"],
+        ["sweep"],
+        ["fit"],
+    ],
     ids=lambda a: " ".join(a) or "pamdyn",
 )
 def test_help_shows_examples(args):
@@ -545,3 +555,122 @@ def test_soft_spring_case_in_three_commands(tmp_path, command, extra, check):
     }
     assert doc["derived"]["omega0"]["value"] == pytest.approx(_omega0_by_hand(8e3), rel=1e-12)
     assert (tmp_path / "out" / check).stat().st_size > 0
+
+
+# ----------------------------------------------------------------------- sweep
+SWEEP = """
+title = "two springs"
+outputs = ["static_offset"]
+chunk_size = 1
+[grid]
+stiffness = ["8 N/mm", "12 N/mm"]
+"""
+
+
+def _static_offset_by_hand(k, Pm=30e3, P0=7e3):
+    # (mg - d1 - d2 Pm)/(k + (c1 + c2 Pm + c3 (Pm^2 + P0^2/2))/lmax), Table 1 constants
+    k_eff = k + (-234.25 + 1.96e-3 * Pm - 3e-9 * (Pm**2 + P0**2 / 2)) / 0.074
+    return (6.0 * 9.80665 + 100.0 - 1e-3 * Pm) / k_eff
+
+
+def test_sweep_writes_netcdf_and_resumes(tmp_path):
+    import xarray as xr
+
+    spec = tmp_path / "springs.toml"
+    spec.write_text(SWEEP)
+    result = run("sweep", spec, "--out", tmp_path / "out", "--json")
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    assert doc["summary"]["points"] == 2
+    assert doc["summary"]["status_counts"] == {"ok": 2}
+    assert doc["summary"]["variables"]["static_offset"]["unit"] == "m"
+    with xr.open_dataset(tmp_path / "out" / "springs.nc") as ds:
+        np.testing.assert_allclose(
+            ds["static_offset"].values,
+            [_static_offset_by_hand(8e3), _static_offset_by_hand(12e3)],
+            rtol=1e-12,
+        )
+    again = run("sweep", spec, "--out", tmp_path / "out", "--quiet")
+    assert again.exit_code == 2
+    assert "--resume" in again.stderr
+    assert run("sweep", spec, "--out", tmp_path / "out", "--resume", "--quiet").exit_code == 0
+    moved = run(
+        "sweep", spec, "--out", tmp_path / "out", "--overwrite", "--quiet",
+        "--set", "fixed.P0=0 kPa",
+    )  # fmt: skip
+    assert moved.exit_code == 0, moved.output
+    with xr.open_dataset(tmp_path / "out" / "springs.nc") as ds:
+        assert float(ds["static_offset"][0]) == pytest.approx(
+            _static_offset_by_hand(8e3, P0=0.0), rel=1e-12
+        )
+
+
+@pytest.mark.parametrize(
+    ("text", "extra", "fragment"),
+    [
+        (SWEEP.replace("stiffness", "stifness"), [], "stifness"),
+        (SWEEP.replace('"8 N/mm"', '"8 kPa"'), [], "grid.stiffness"),
+        (SWEEP, ["--executor", "gpu"], "--executor"),
+        (SWEEP, ["--resume", "--overwrite"], "at most one"),
+        ("[grid\n", [], "not valid TOML"),
+    ],
+    ids=["unknown-parameter", "wrong-unit", "bad-executor", "resume-and-overwrite", "toml"],
+)
+def test_sweep_bad_input_exits_2(tmp_path, text, extra, fragment):
+    spec = tmp_path / "s.toml"
+    spec.write_text(text)
+    result = run("sweep", spec, *extra, "--out", tmp_path / "out", "--quiet")
+    assert result.exit_code == 2, result.output
+    assert fragment in result.stderr
+    assert "Traceback" not in result.output
+
+
+# ------------------------------------------------------------------------- fit
+SYNTHETIC = EXAMPLE.parent / "data" / "synthetic_muscle.csv"
+#: the constants the synthetic data were generated from (Table 1; header of the CSV), SI
+TABLE1_CONSTANTS = {"c1": -234.25, "c2": 1.96e-3, "c3": -3e-9, "d1": -100.0, "d2": 1e-3}
+
+
+def test_fit_recovers_table1_and_writes_a_case_fragment(tmp_path):
+    from pamdyn.config import load_case
+
+    result = run("fit", SYNTHETIC, "--lmax", "74 mm", "--out", tmp_path, "--json")
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    constants = doc["summary"]["constants"]
+    for name, true in TABLE1_CONSTANTS.items():
+        lo, hi = constants[name]["interval"]
+        assert lo < true < hi, name  # 95 % intervals hold the generating values
+    case = load_case(tmp_path / "muscle.toml")
+    assert case.system.muscle.c1 == pytest.approx(constants["c1"]["value"], rel=1e-9)
+    assert case.system.muscle.lmax == pytest.approx(0.074)
+    assert (tmp_path / "muscle_fit.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_fit_takes_lmax_from_the_case(tmp_path):
+    result = run(
+        "fit", SYNTHETIC, "--set", "muscle.lmax=80 mm", "--out", tmp_path, "--json", "--no-plot"
+    )
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout)["summary"]["lmax"] == {"value": 0.08, "unit": "m"}
+
+
+@pytest.mark.parametrize(
+    ("args", "fragment"),
+    [
+        (["--lmax", "74 kg"], "--lmax"),
+        (["--lmax", "-74 mm"], "--lmax"),
+        (["--lmax", "74 mm", "--convention", "sideways"], "--convention"),
+        (["--lmax", "74 mm", "--level", "1.5"], "--level"),
+    ],
+)
+def test_fit_bad_options_exit_2(tmp_path, args, fragment):
+    result = run("fit", SYNTHETIC, *args, "--out", tmp_path, "--quiet")
+    assert result.exit_code == 2, result.output
+    assert fragment in result.stderr
+
+
+def test_fit_missing_data_file_exits_2(tmp_path):
+    result = run("fit", tmp_path / "none.csv", "--lmax", "74 mm", "--out", tmp_path)
+    assert result.exit_code == 2
+    assert "none.csv" in result.stderr

@@ -160,9 +160,11 @@ def _handled(debug: bool) -> Iterator[None]:
         _fail(2, f"invalid input: {exc}", debug)
     except KeyboardInterrupt:
         _fail(130, "interrupted; no partial output files were left behind", debug)
+    except FileNotFoundError as exc:
+        _fail(2, f"no such file or directory: {exc.filename or exc}", debug)
     except OSError as exc:
-        name = f" {exc.filename}" if exc.filename else ""
-        _fail(1, f"cannot write{name}: {exc.strerror or exc}", debug)
+        name = f": {exc.filename}" if exc.filename else ""
+        _fail(1, f"{exc.strerror or exc}{name}", debug)
     except Exception as exc:
         _fail(1, f"{type(exc).__name__}: {exc}", debug)
 
