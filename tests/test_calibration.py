@@ -363,7 +363,7 @@ def test_bad_csv_files_give_a_clear_error_naming_the_column(tmp_path, text, matc
 def test_a_csv_file_with_a_single_pressure_is_refused(tmp_path):
     rows = "\n".join(f"30,{x},{-100 - x}" for x in range(8))
     path = write(tmp_path, f"pressure [kPa],displacement [mm],force [N]\n{rows}\n")
-    with pytest.raises(ValueError, match=r"`pressure` must take at least 3 distinct values"):
+    with pytest.raises(ValueError, match=r"data.csv: `pressure` must take at least 3 distinct"):
         fit_muscle_csv(path, lmax="74 mm")
 
 

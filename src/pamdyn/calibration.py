@@ -1137,9 +1137,12 @@ def fit_muscle_csv(
     """
     data = read_muscle_csv(path, reference_length=reference_length, convention=convention)
     lm = _to_si(lmax, "length", "lmax")
-    return fit_muscle(
-        data.pressure, data.displacement, data.force, lmax=lm, level=level, source=data.source
-    )
+    try:
+        return fit_muscle(
+            data.pressure, data.displacement, data.force, lmax=lm, level=level, source=data.source
+        )
+    except ValueError as exc:
+        raise ValueError(f"{data.source}: {exc}") from None
 
 
 # ------------------------------------------------------------ uncertainty propagation
