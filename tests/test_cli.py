@@ -674,3 +674,14 @@ def test_fit_missing_data_file_exits_2(tmp_path):
     result = run("fit", tmp_path / "none.csv", "--lmax", "74 mm", "--out", tmp_path)
     assert result.exit_code == 2
     assert "none.csv" in result.stderr
+
+
+def test_case_init_writes_a_loadable_template_and_refuses_to_overwrite(tmp_path):
+    path = tmp_path / "new.toml"
+    assert run("case", "init", path).exit_code == 0
+    shown = json.loads(run("case", "show", path, "--json").stdout)
+    default = json.loads(run("case", "show", "--json").stdout)
+    assert shown["derived"] == default["derived"]
+    again = run("case", "init", path)
+    assert again.exit_code == 2
+    assert "--force" in again.stderr

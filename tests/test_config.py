@@ -250,3 +250,47 @@ def test_derived_parameters_equal_the_python_api(name, reference):
     osc = _api_oscillator(system, pressure)
     value, _unit, _ = derived_parameters(load_case())[name]
     assert value == pytest.approx(reference(osc, system, pressure), rel=1e-12)
+
+
+def test_case_template_resolves_to_the_defaults_and_sets_every_key():
+    import tomllib
+
+    from pamdyn.config import case_template
+
+    text = case_template()
+    case = resolve_case(tomllib.loads(text), source="template")
+    default = load_case()
+    assert case.values == default.values
+    with_defaults = {
+        f"{s}.{k}" for s, ks in SCHEMA.items() for k, sp in ks.items() if sp.default is not None
+    }
+    assert set(case.given) == with_defaults
+
+
+def _template_alternatives():
+    from pamdyn.config import case_template
+
+    section = ""
+    out = []
+    for line in case_template().splitlines():
+        if line.startswith("["):
+            section = line.strip("[]")
+        elif line.startswith("# ") and " = " in line:
+            key, _, rest = line[2:].partition(" = ")
+            out.append((section, key, rest.split("  #")[0]))
+    return out
+
+
+@pytest.mark.parametrize(("section", "key", "value"), _template_alternatives())
+def test_case_template_alternatives_are_valid(section, key, value):
+    import tomllib
+
+    case = resolve_case(tomllib.loads(f"[{section}]\n{key} = {value}\n"))
+    assert key in case.values[section]
+
+
+def test_chart_axes_are_those_of_pamdyn_charts():
+    from pamdyn.charts import CHART_PARAMETERS
+    from pamdyn.config import CHART_AXES
+
+    assert set(CHART_AXES) == set(CHART_PARAMETERS)

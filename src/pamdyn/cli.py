@@ -405,6 +405,37 @@ def case_show(
             _show_case(case, _stdout())
 
 
+@case_app.command(
+    "init",
+    epilog=_examples(
+        "pamdyn case init my-case.toml         # then edit it",
+        "pamdyn case init > my-case.toml",
+    ),
+)
+def case_init(
+    path: Annotated[
+        Path | None,
+        typer.Argument(help="File to write; omit it to print to stdout.", show_default=False),
+    ] = None,
+    force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
+    debug: DebugOpt = False,
+) -> None:
+    """Write a case file with every key at its default (Table 1), one comment per key."""
+    with _handled(debug):
+        from pamdyn.config import case_template
+
+        text = case_template()
+        if path is None:
+            typer.echo(text, nl=False)
+            return
+        if path.exists() and not force:
+            raise _BadInputError(f"{path} exists; pass --force to overwrite it")
+        from pamdyn import io
+
+        io.write_text(path, text)
+        typer.echo(f"wrote {path}", err=True)
+
+
 @app.command(
     epilog=_examples(
         "pamdyn simulate                       # Table 1, simple resonance",

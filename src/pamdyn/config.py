@@ -51,6 +51,7 @@ __all__ = [
     "Key",
     "SimulationOptions",
     "apply_overrides",
+    "case_template",
     "derived_parameters",
     "load_case",
     "parse_override",
@@ -861,6 +862,52 @@ def load_case(path: str | Path | None = None, *, overrides: Sequence[str] = ()) 
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(str(p), "", f"is not valid TOML: {exc}") from None
     return resolve_case(data, source=str(p), overrides=overrides)
+
+
+# ----------------------------------------------------------------- template
+def _toml_value(value: object) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return f'"{value}"'
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    return repr(value)
+
+
+def case_template() -> str:
+    """Return a complete case file with every key at its default, one comment per key.
+
+    Keys without a default (the second of an exclusive pair) are written as
+    comments.  `load_case` reads the text to the Table 1 defaults.
+
+    Returns
+    -------
+    str
+        TOML text.
+    """
+    lines = [
+        "# pamdyn case file: every key at its default (Table 1 of Kalita & Dwivedy for the",
+        "# physics).  Values may carry units ('12 N/mm'); bare numbers are SI.  Delete what",
+        "# you do not change.  Schema: docs/howto/case-files.md.",
+        "",
+        'title = ""',
+    ]
+    examples = {
+        "system.c": '"0.96 N*s/m"',
+        "pressure.frequency": '"6.4 Hz"',
+        "simulation.duration": '"8 s"',
+        "response.frequency_range": '["1 Hz", "25 Hz"]',
+    }
+    for section, keys in SCHEMA.items():
+        lines += ["", f"[{section}]"]
+        for key, spec in keys.items():
+            if spec.default is None:
+                example = examples.get(f"{section}.{key}", "...")
+                lines.append(f"# {key} = {example}  # {spec.help}")
+                continue
+            lines.append(f"{key} = {_toml_value(spec.default)}  # {spec.help}")
+    return "\n".join(lines) + "\n"
 
 
 # ----------------------------------------------------------------- derived
