@@ -1,0 +1,166 @@
+"""Figures 3-4 of [1]_ redrawn: time response (numerical against MMS) and phase portrait.
+
+`plot_paper_figure` draws one figure in the layout of the paper's Figs. 3 and 4: a row
+per case, with the time response (displacement in mm against time in s) on the left and
+the phase portrait (velocity in mm/s against displacement in mm) on the right.
+`plot_case_markers` marks the Table 2 cases on a stability map.
+
+References
+----------
+.. [1] B. Kalita and S. K. Dwivedy, Figs. 3-4 and Table 2.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+__all__ = ["FigurePanel", "plot_case_markers", "plot_paper_figure"]
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class FigurePanel:
+    """One row of a Fig. 3/4-style figure: a label and the responses to draw.
+
+    Parameters
+    ----------
+    label : str
+        Row title, e.g. ``"(a, b) k = 12 kN/m, P0 = 7 kPa, Pm = 30 kPa"``.
+    numerical : object
+        A response with ``t`` [s], ``x`` [m] and ``v`` [m/s] (a `pamdyn.TimeResponse`).
+    mms : tuple of (str, object)
+        Multiple-scales responses with the same attributes, each with its legend
+        label; may be empty (MMS not available).
+    note : str, optional
+        Text written in the time-response panel (e.g. why MMS is missing).
+    """
+
+    label: str
+    numerical: Any
+    mms: tuple[tuple[str, Any], ...] = ()
+    note: str = ""
+
+
+def _first(arr: Any) -> np.ndarray:
+    a = np.asarray(arr, dtype=np.float64)
+    return a.reshape(-1, a.shape[-1])[0] if a.ndim > 1 else a
+
+
+def plot_paper_figure(
+    panels: Sequence[FigurePanel], *, title: str, figure: Figure | None = None
+) -> Figure:
+    """Draw a figure in the layout of Figs. 3-4 of [1]_ and return it.
+
+    Parameters
+    ----------
+    panels : sequence of FigurePanel
+        One row per case.
+    title : str
+        Figure title (the paper's caption).
+    figure : matplotlib Figure, optional
+        Figure to draw on (it is cleared); a new one if None.
+
+    Returns
+    -------
+    matplotlib Figure
+        The figure, with ``2 * len(panels)`` axes.
+    """
+    import matplotlib.pyplot as plt
+
+    n = len(panels)
+    if n == 0:
+        raise ValueError("`panels` must hold at least one FigurePanel; got none.")
+    if figure is None:
+        fig = plt.figure(figsize=(11, 3.6 * n), layout="constrained")
+    else:
+        fig = figure
+        fig.clear()
+    axs = fig.subplots(n, 2, squeeze=False)
+    letters = "abcdefghijklmnop"
+    styles = ({"color": "C1", "ls": "--", "lw": 1.1}, {"color": "C2", "ls": ":", "lw": 1.3})
+    for i, panel in enumerate(panels):
+        ax_t, ax_p = axs[i, 0], axs[i, 1]
+        num = panel.numerical
+        t, x, v = _first(num.t), _first(num.x) * 1e3, _first(num.v) * 1e3
+        ax_t.plot(t, x, color="C0", lw=0.9, label="numerical, Eq. (7)")
+        ax_p.plot(x, v, color="C0", lw=0.7, label="numerical, Eq. (7)")
+        for (label, resp), style in zip(panel.mms, styles, strict=False):
+            ax_t.plot(_first(resp.t), _first(resp.x) * 1e3, label=label, **style)
+            ax_p.plot(_first(resp.x) * 1e3, _first(resp.v) * 1e3, label=label, **style)
+        if panel.note:
+            ax_t.text(
+                0.01,
+                0.02,
+                panel.note,
+                transform=ax_t.transAxes,
+                fontsize="x-small",
+                va="bottom",
+                color="0.3",
+            )
+        ax_t.set_xlabel("time t [s]")
+        ax_t.set_ylabel("displacement x [mm]")
+        ax_p.set_xlabel("displacement x [mm]")
+        ax_p.set_ylabel("velocity dx/dt [mm/s]")
+        ax_t.set_title(f"({letters[2 * i]}) time response: {panel.label}", fontsize="small")
+        ax_p.set_title(f"({letters[2 * i + 1]}) phase portrait", fontsize="small")
+        ax_t.legend(loc="upper left", fontsize="x-small")
+    fig.suptitle(title)
+    return fig
+
+
+def plot_case_markers(
+    points: Sequence[tuple[str, float, float, bool | None]],
+    *,
+    ax: Axes | None = None,
+    **style: Any,
+) -> Axes:
+    """Mark Table 2 cases on a frequency (Hz) × P0 (kPa) map.
+
+    Parameters
+    ----------
+    points : sequence of (label, frequency Hz, P0 kPa, stable)
+        One marker per case and resonance; filled white if the case's own
+        trivial state is stable, red if unstable, grey if unknown.
+    ax : matplotlib Axes, optional
+        Axes to draw on; new ones if None.
+    **style
+        Passed to `Axes.scatter`.
+
+    Returns
+    -------
+    matplotlib Axes
+        The axes drawn on.
+    """
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots()
+    for label, f_hz, p0_kpa, stable in points:
+        color = "white" if stable else ("red" if stable is False else "0.6")
+        ax.scatter(
+            [f_hz],
+            [p0_kpa],
+            s=46,
+            marker="o",
+            facecolor=color,
+            edgecolor="black",
+            zorder=5,
+            **style,
+        )
+        ax.annotate(
+            label,
+            (f_hz, p0_kpa),
+            textcoords="offset points",
+            xytext=(5, 4),
+            fontsize="x-small",
+            zorder=6,
+            bbox={"boxstyle": "round,pad=0.15", "fc": "white", "alpha": 0.7, "lw": 0},
+        )
+    return ax

@@ -1,0 +1,332 @@
+"""`pamdyn reproduce`: Table 2 and Figs. 3-4 of [1]_ side by side, and what the paper lacks.
+
+`run_reproduction` computes the study of `pamdyn.paper` and writes into one folder:
+
+- ``table2.csv`` and ``table2.md``: Table 2 side by side (paper, numerical, exact
+  steady state, MMS paper and corrected variants, relative differences, Floquet, verdicts);
+- ``figure3.png/.svg`` and ``figure4.png/.svg``: time response (numerical against MMS)
+  and phase portrait of cases 1 and 2, titled after the paper's figures;
+- ``stability_map.png/.svg``: Floquet stability of the Table 1 system over excitation
+  frequency × P0, with the five cases marked;
+- ``report.md`` and ``report.html`` (self-contained, figures embedded).
+
+This module is shell, not core: it writes files and draws figures.  It prints
+nothing; it reports progress through the optional callback and returns the
+terminal table and the elapsed time in a `ReproductionResult`.
+
+References
+----------
+.. [1] B. Kalita and S. K. Dwivedy, Tables 1-2, Figs. 3-4.
+"""
+
+from __future__ import annotations
+
+import io
+import time
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pamdyn import paper
+from pamdyn._validate import ModelValidityWarning
+
+__all__ = ["DEFAULT_OUT_DIR", "FIGURE_PERIODS", "ReproductionResult", "run_reproduction"]
+
+#: Where `run_reproduction` writes when no folder is given (relative to the working directory).
+DEFAULT_OUT_DIR = Path("pamdyn-output")
+#: Length of the time responses of Figs. 3-4, in excitation periods.
+FIGURE_PERIODS = {"simple": 40, "principal": 80}
+#: Grid of the stability map: frequencies (Hz) × P0 (Pa).
+MAP_FREQUENCIES_HZ = np.linspace(0.5, 14.0, 271)
+MAP_P0_PA = np.linspace(0.0, 70e3, 141)
+
+Progress = Callable[[str, float], None]
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class ReproductionResult:
+    """What `run_reproduction` computed and wrote.
+
+    Attributes
+    ----------
+    out_dir : Path
+        The folder written.
+    files : tuple of Path
+        Every file written, in order.
+    results : tuple of CaseResult
+        Simple-resonance rows then principal-resonance rows (`pamdyn.paper.CaseResult`).
+    table : str
+        The side-by-side Table 2 as plain text, for the terminal.
+    unavailable : tuple of str
+        Analyses that could not be run, with the reason (also in the report).
+    elapsed_s : float
+        Wall time of the run in s.
+    """
+
+    out_dir: Path
+    files: tuple[Path, ...]
+    results: tuple[paper.CaseResult, ...]
+    table: str
+    unavailable: tuple[str, ...]
+    elapsed_s: float
+
+
+def _figure_panels(
+    resonance: paper.Resonance, cases: tuple[int, ...]
+) -> tuple[list[Any], list[str]]:
+    """Return the FigurePanel rows of Fig. 3 or 4 and the analyses that were missing."""
+    from pamdyn.plotting.paper import FigurePanel
+    from pamdyn.simulate import simulate
+
+    data = paper.load_paper()
+    panels: list[Any] = []
+    missing: list[str] = []
+    for number in cases:
+        case = data.case(number)
+        osc = paper.case_oscillator(case, resonance)
+        num = simulate(osc, periods=FIGURE_PERIODS[resonance], samples_per_period=48)
+        mms: list[tuple[str, Any]] = []
+        note = ""
+        try:
+            from pamdyn.mms import mms_response
+
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", ModelValidityWarning)
+                for variant, label in (
+                    ("paper", "MMS, paper's variant"),
+                    ("offset", "MMS, corrected"),
+                ):
+                    mms.append((label, mms_response(osc, resonance, variant=variant, tau=num.tau)))
+        except Exception as exc:  # MMS missing or failing: draw the rest, say so
+            note = f"MMS not available: {type(exc).__name__}"
+            missing.append(f"Figs. 3-4 MMS curves: {type(exc).__name__}: {exc}")
+        label = (
+            f"k = {case.stiffness / 1e3:g} kN/m, P0 = {case.P0 / 1e3:g} kPa, "
+            f"Pm = {case.Pm / 1e3:g} kPa (case {number})"
+        )
+        panels.append(FigurePanel(label=label, numerical=num, mms=tuple(mms), note=note))
+    return panels, missing
+
+
+def _stability_map(results: tuple[paper.CaseResult, ...]) -> tuple[Any, str | None]:
+    """Return the stability-map figure (or None) and why it is missing (or None)."""
+    import matplotlib.pyplot as plt
+
+    try:
+        from pamdyn.charts import stability_chart
+        from pamdyn.plotting.stability import plot_stability_chart
+    except ImportError as exc:
+        return None, f"stability map: pamdyn.charts not available ({exc})"
+    from pamdyn.plotting.paper import plot_case_markers
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ModelValidityWarning)
+            chart = stability_chart(
+                paper.case_system(paper.load_paper().case(1)),
+                x=("frequency", MAP_FREQUENCIES_HZ),
+                y=("amplitude", MAP_P0_PA),
+                mean=30e3,
+            )
+        fig, ax = plt.subplots(figsize=(10, 5.5), layout="constrained")
+        plot_stability_chart(chart, ax=ax)
+    except Exception as exc:
+        return None, f"stability map failed: {type(exc).__name__}: {exc}"
+    points = [
+        (
+            f"{r.case.number}{'s' if r.resonance == 'simple' else 'p'}",
+            r.frequency_hz,
+            r.case.P0 / 1e3,
+            r.floquet_stable,
+        )
+        for r in results
+    ]
+    plot_case_markers(points, ax=ax)
+    ax.set_title(
+        "Stability of the trivial state, Table 1 system (k = 12 N/mm, Pm = 30 kPa, mu = 0.02)\n"
+        "markers: Table 2 cases at Omega = 1 (s) and 2 (p); white = stable, red = unstable "
+        "for the case's own k, Pm, mu",
+        fontsize="small",
+    )
+    return fig, None
+
+
+def _save(fig: Any, out: Path, stem: str, files: list[Path]) -> tuple[bytes, str]:
+    """Write PNG and SVG of `fig`; return the PNG bytes for embedding."""
+    import matplotlib.pyplot as plt
+
+    from pamdyn.io import write_bytes, write_figure
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    png = buf.getvalue()
+    files.append(write_bytes(out / f"{stem}.png", png))
+    files.append(write_figure(out / f"{stem}.svg", fig))
+    plt.close(fig)
+    return png, f"{stem}.png"
+
+
+def _family_scores(resonance: paper.Resonance) -> dict[str, float]:
+    """Best score of each (forcing, damping) family on a small grid (seconds, not minutes)."""
+    grid = paper.definition_grid(
+        initials=("equilibrium",),
+        f2_signs=("derived",),
+        window_ends=tuple(float(T) for T in np.arange(4.0, 40.01, 1.0)),
+        measures=("half-range", "mean-minus-min", "max-deviation"),
+    )
+    scores = paper.search_definitions(resonance, grid, samples_per_period=128)
+    out: dict[str, float] = {}
+    for s in scores:
+        d = s.definition
+        key = f"{'Eq. (7)' if d.forcing == 'eq7' else 'uncoupled'}, {d.damping}"
+        out.setdefault(key, s.score)
+    return out
+
+
+def run_reproduction(
+    out_dir: str | Path = DEFAULT_OUT_DIR, *, progress: Progress | None = None
+) -> ReproductionResult:
+    """Reproduce Table 2 and Figs. 3-4 of [1]_ and write tables, figures and a report.
+
+    Parameters
+    ----------
+    out_dir : str or Path, optional
+        Folder to write into (created if needed); default ``./pamdyn-output``.
+    progress : callable, optional
+        Called as ``progress(description, fraction)`` with fraction in [0, 1] as the
+        run advances.
+
+    Returns
+    -------
+    ReproductionResult
+        Files written, the rows of Table 2 side by side, the terminal table,
+        the analyses that were not available, and the elapsed time in s.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    from pamdyn import report
+    from pamdyn.io import write_csv, write_text
+    from pamdyn.plotting.paper import plot_paper_figure
+
+    t0 = time.perf_counter()
+
+    def step(text: str, fraction: float) -> None:
+        if progress is not None:
+            progress(text, fraction)
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    data = paper.load_paper()
+    files: list[Path] = []
+    missing: list[str] = []
+
+    step("Table 2, simple resonance (Omega = 1)", 0.0)
+    simple = paper.reproduce_table2("simple")
+    step("Table 2, principal parametric resonance (Omega = 2)", 0.25)
+    principal = paper.reproduce_table2("principal")
+    results = simple + principal
+    for r in results:
+        for why in r.unavailable:
+            if why not in missing:
+                missing.append(why)
+
+    step("scoring the definitions of Table 2", 0.45)
+    family = {res: _family_scores(res) for res in paper.RESONANCES}
+    definitions = {res: paper.paper_definition(res) for res in paper.RESONANCES}
+    scores: dict[str, paper.DefinitionScore | None] = {
+        res: paper.search_definitions(res, (definitions[res],))[0] for res in paper.RESONANCES
+    }
+
+    step("Figures 3 and 4", 0.6)
+    images: list[report.Image] = []
+    for fig_spec, res in zip(data.figures, paper.RESONANCES, strict=True):
+        panels, why = _figure_panels(res, fig_spec.cases)
+        missing += [w for w in why if w not in missing]
+        fig = plot_paper_figure(panels, title=f"{fig_spec.title} (pamdyn)")
+        stem = "figure3" if fig_spec.key == "fig3" else "figure4"
+        png, name = _save(fig, out, stem, files)
+        images.append(
+            report.Image(
+                filename=name,
+                data=png,
+                mime="image/png",
+                caption=f"{fig_spec.title}: {fig_spec.panels}",
+            )
+        )
+
+    step("stability map (frequency x P0)", 0.75)
+    fig, why_map = _stability_map(results)
+    if fig is None:
+        assert why_map is not None
+        missing.append(why_map)
+    else:
+        png, name = _save(fig, out, "stability_map", files)
+        images.append(
+            report.Image(
+                filename=name,
+                data=png,
+                mime="image/png",
+                caption="Floquet stability map of the Table 1 system with the Table 2 cases marked",
+            )
+        )
+
+    step("writing tables and report", 0.9)
+    cols = report.table2_columns(results)
+    files.append(
+        write_csv(
+            out / "table2.csv",
+            {k: np.asarray(v, dtype=object) for k, v in cols.items()},
+            comments=(
+                "Table 2 of Kalita & Dwivedy side by side with pamdyn (lengths in mm; rel. diff "
+                "= ours/paper - 1; n/a = not available).",
+                f"numerical (simple): {definitions['simple'].describe()}",
+                f"numerical (principal): {definitions['principal'].describe()}",
+            ),
+        )
+    )
+    md_tables = report.render_markdown(
+        [
+            report.Heading(text="Table 2 side by side", level=1),
+            report.Heading(text="Simple resonance (Omega = 1)"),
+            report.table2_table(simple),
+            report.Heading(text="Principal parametric resonance (Omega = 2)"),
+            report.table2_table(principal),
+        ]
+    )
+    files.append(write_text(out / "table2.md", md_tables))
+    names = [p.name for p in files] + ["report.md", "report.html"]
+    elapsed = time.perf_counter() - t0
+    blocks = report.reproduction_blocks(
+        simple=simple,
+        principal=principal,
+        definitions=definitions,
+        scores=scores,
+        family_scores=family,
+        figures=images,
+        errata=data.errata,
+        unavailable=missing,
+        files=names,
+        elapsed_s=elapsed,
+    )
+    files.append(write_text(out / "report.md", report.render_markdown(blocks)))
+    files.append(
+        write_text(
+            out / "report.html",
+            report.render_html(blocks, title="pamdyn: reproduction of Kalita & Dwivedy"),
+        )
+    )
+    elapsed = time.perf_counter() - t0
+    step("done", 1.0)
+    return ReproductionResult(
+        out_dir=out,
+        files=tuple(files),
+        results=results,
+        table=report.terminal_table(results),
+        unavailable=tuple(missing),
+        elapsed_s=elapsed,
+    )
