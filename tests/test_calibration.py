@@ -344,6 +344,7 @@ GOOD_ROWS = "\n".join(
         ("pressure [kPa],displacement [mm],force [N]\n1,2\n", r"line 2: expected 3 cells"),
         ("pressure [kPa],displacement [mm],force [N]\n", r"no data rows"),
         ("# only a comment\n", r"no header line"),
+        ("pressure [kPa];displacement [mm];force [N]\n1;2;3\n", r"separated by commas"),
         (
             "pressure [kPa],displacement [mm],length [mm],force [N]\n1,2,3,4\n",
             r"either a 'displacement' or a 'length' column, not both",

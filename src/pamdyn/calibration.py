@@ -997,6 +997,11 @@ def read_muscle_csv(
     if not rows:
         raise ValueError(f"{source}: no header line; expected e.g. {_EXAMPLE_HEADER!r}.")
     header_line, header = rows[0]
+    if len(header) == 1 and any(sep in header[0] for sep in (";", "\t")):
+        raise ValueError(
+            f"{source}: line {header_line}: the columns must be separated by commas; got "
+            f"{header[0]!r}."
+        )
     found: dict[str, tuple[int, str, str]] = {}  # role -> (index, header, unit)
     ignored: list[str] = []
     for j, cell in enumerate(header):
