@@ -44,9 +44,12 @@ app = typer.Typer(
     ),
     epilog=(
         "\b\nExamples:\n"
-        "  pamdyn case show examples/case.toml\n"
-        "  pamdyn simulate examples/case.toml --set system.stiffness='8 N/mm' --out results\n"
-        "  pamdyn simulate --help"
+        "  pamdyn case init my-case.toml        # a case file at the Table 1 values\n"
+        "  pamdyn case show my-case.toml        # resolved and derived parameters\n"
+        "  pamdyn simulate  my-case.toml --set system.stiffness='8 N/mm' --out results\n"
+        "  pamdyn stability my-case.toml --out results\n"
+        "  pamdyn response  my-case.toml --out results\n"
+        "  pamdyn COMMAND --help                # options and examples of each command"
     ),
     no_args_is_help=True,
     add_completion=False,
@@ -55,7 +58,7 @@ app = typer.Typer(
     context_settings={"help_option_names": ["-h", "--help"]},
 )
 case_app = typer.Typer(
-    help="Inspect case files: the resolved parameters and the derived ones.",
+    help="Case files: write a template (init), show the resolved parameters (show).",
     no_args_is_help=True,
     rich_markup_mode=None,
 )
@@ -437,6 +440,7 @@ def case_init(
 
 
 @app.command(
+    short_help="Time response (numerical and multiple scales) and phase portrait.",
     epilog=_examples(
         "pamdyn simulate                       # Table 1, simple resonance",
         "pamdyn simulate case.toml --out results",
@@ -644,6 +648,7 @@ def _print_time_summary(summary: dict[str, Any], files: list[Path]) -> None:
 
 
 @app.command(
+    short_help="Exact periodic steady state of one case (harmonic balance).",
     epilog=_examples(
         "pamdyn steady                         # Table 1 at simple resonance",
         "pamdyn steady case.toml --set pressure.frequency_ratio=1.5 --json",
@@ -805,6 +810,7 @@ def _steady_figure(
 
 
 @app.command(
+    short_help="Frequency-response curve with its unstable bands.",
     epilog=_examples(
         "pamdyn response                       # Table 1, Omega = 0.2 ... 4",
         "pamdyn response case.toml --set system.stiffness='8 N/mm' --out results",
@@ -994,6 +1000,7 @@ def _print_response_summary(summary: dict[str, Any], files: list[Path]) -> None:
 
 
 @app.command(
+    short_help="Floquet stability chart over two parameters.",
     epilog=_examples(
         "pamdyn stability                      # frequency 0.5-14 Hz by P0 0-30 kPa",
         "pamdyn stability case.toml --set system.stiffness='8 N/mm' --out results",
@@ -1137,6 +1144,7 @@ def _stability_figure(
 
 
 @app.command(
+    short_help="Parameter sweep into NetCDF: resumable, on all cores or Dask.",
     epilog=_examples(
         "pamdyn sweep examples/sweep.toml --out results",
         "pamdyn sweep examples/sweep.toml --out results --resume    # after an interruption",
@@ -1286,6 +1294,7 @@ def sweep(
 
 
 @app.command(
+    short_help="Fit the muscle force law (Eq. 2) to measured forces.",
     epilog=_examples(
         "pamdyn fit examples/data/synthetic_muscle.csv --lmax '74 mm' --out calib",
         "pamdyn fit rig.csv --lmax '74 mm' --reference-length '80 mm' --convention contraction",
