@@ -31,8 +31,15 @@ from pamdyn.sweep.outputs import (
     register_output,
 )
 from pamdyn.sweep.runner import run_sweep
+from pamdyn.sweep.sensitivity import (
+    SensitivityResult,
+    morris_indices,
+    sobol_indices,
+    sweep_sensitivity,
+)
 from pamdyn.sweep.spec import PARAMETERS, Grid, Parameter, PointList, Sample, SweepSpec
-from pamdyn.sweep.store import SweepStore
+from pamdyn.sweep.specfile import load_sweep_spec, parse_sweep_spec
+from pamdyn.sweep.store import SweepStore, open_sweep
 
 __all__ = [
     "OUTPUTS",
@@ -48,6 +55,7 @@ __all__ = [
     "PointList",
     "ProcessPoolExecutor",
     "Sample",
+    "SensitivityResult",
     "SerialExecutor",
     "SweepModel",
     "SweepSpec",
@@ -55,7 +63,13 @@ __all__ = [
     "Variable",
     "available_outputs",
     "evaluate_chunk",
+    "load_sweep_spec",
     "make_executor",
+    "morris_indices",
+    "open_sweep",
+    "parse_sweep_spec",
     "register_output",
     "run_sweep",
+    "sobol_indices",
+    "sweep_sensitivity",
 ]

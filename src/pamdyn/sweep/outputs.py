@@ -9,12 +9,13 @@ returns one value per point.  Adding an output is one `register_output` call:
 >>> import numpy as np
 >>> def _weight(model, **options):
 ...     return {"weight": np.asarray(model.system.mass) * np.asarray(model.system.gravity)}
->>> register_output(Output(name="weight", description="weight m g",
-...                        variables=(Variable(name="weight", units="N",
-...                                            long_name="weight m g (Eq. 1)"),),
-...                        compute=_weight), replace=True)
+>>> out = register_output(Output(name="weight", description="weight m g",
+...                              variables=(Variable(name="weight", units="N",
+...                                                  long_name="weight m g (Eq. 1)"),),
+...                              compute=_weight))
 >>> "weight" in OUTPUTS
 True
+>>> del OUTPUTS["weight"]  # (so that this example leaves the registry as it was)
 
 Built-in outputs (see `OUTPUTS`): ``static_offset`` and ``scales`` (core
 only), ``transient`` (integration of Eq. (7) and measures over a window,

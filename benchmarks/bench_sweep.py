@@ -1,0 +1,94 @@
+"""Points per second of a steady-state-and-stability sweep on each executor.
+
+    python benchmarks/bench_sweep.py                 # 10^6 points (takes a while)
+    python benchmarks/bench_sweep.py --points 50000  # smaller
+
+The sweep is a Latin hypercube over (k, Pm, P0, Omega) around the Table 1 system of
+Kalita & Dwivedy, computing the outputs ``stability`` (Floquet) and ``steady`` (harmonic
+balance), written chunk by chunk to NetCDF like any sweep.  Each executor first runs a
+small warm-up sweep (process start, imports, numba cache load), which is not timed.
+The report gives points/s, the speed-up over the in-process run measured in the same
+invocation, and the scaling efficiency speed-up / workers.
+
+numba's own thread pool is limited to one thread (NUMBA_NUM_THREADS=1, unless set), so
+that "in-process" means one core and the efficiency measures the executors, not numba.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import tempfile
+import time
+from pathlib import Path
+
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+
+
+def _spec(n: int, chunk_size: int):
+    from pamdyn.sweep import Sample, SweepSpec
+
+    return SweepSpec(
+        design=Sample(
+            ranges={
+                "stiffness": (8e3, 16e3),
+                "Pm": (2e4, 4e4),
+                "P0": (1e3, 1e4),
+                "frequency_ratio": (0.5, 2.5),
+            },
+            n=n,
+            method="latin_hypercube",
+            seed=0,
+        ),
+        outputs=("stability", "steady"),
+        chunk_size=chunk_size,
+    )
+
+
+def _run(name: str, executor, n: int, chunk_size: int, root: Path) -> float:
+    from pamdyn.sweep import run_sweep
+
+    run_sweep(_spec(2 * chunk_size, chunk_size), root / f"warm-{name}.nc", executor=executor)
+    t0 = time.perf_counter()
+    ds = run_sweep(_spec(n, chunk_size), root / f"{name}.nc", executor=executor)
+    seconds = time.perf_counter() - t0
+    failed = int(ds.attrs["n_failed"])
+    print(f"  {name:<22} {n / seconds:12.0f} points/s  ({seconds:8.2f} s, {failed} failed)")
+    return n / seconds
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--points", type=int, default=1_000_000, help="points (default 1e6)")
+    parser.add_argument("--chunk-size", type=int, default=4096, help="points per chunk")
+    parser.add_argument("--workers", type=int, default=2, help="processes / Dask workers")
+    args = parser.parse_args()
+
+    from pamdyn.sweep import DaskExecutor, ProcessPoolExecutor, SerialExecutor
+
+    w = args.workers
+    print(
+        f"steady + stability sweep, {args.points} points, chunks of {args.chunk_size}; "
+        f"{os.cpu_count()} cores, Python {platform.python_version()}, "
+        f"NUMBA_NUM_THREADS={os.environ['NUMBA_NUM_THREADS']}"
+    )
+    with tempfile.TemporaryDirectory(prefix="pamdyn-bench-") as tmp:
+        root = Path(tmp)
+        base = _run("in-process (serial)", SerialExecutor(), args.points, args.chunk_size, root)
+        rates = {}
+        with ProcessPoolExecutor(max_workers=w) as pool:
+            rates[f"{w} processes"] = _run(
+                f"{w} processes", pool, args.points, args.chunk_size, root
+            )
+        with DaskExecutor(n_workers=w, threads_per_worker=1, processes=True) as dask:
+            rates[f"Dask LocalCluster x{w}"] = _run(
+                f"Dask LocalCluster x{w}", dask, args.points, args.chunk_size, root
+            )
+    print("speed-up over in-process, and scaling efficiency (speed-up / workers):")
+    for name, rate in rates.items():
+        print(f"  {name:<22} x{rate / base:5.2f}   efficiency {rate / base / w:6.1%}")
+
+
+if __name__ == "__main__":
+    main()
