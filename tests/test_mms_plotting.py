@@ -72,5 +72,5 @@ def test_plot_transition_curves() -> None:
         transition_curves(osc, "principal", 2), P0 / 1e3, parameter_label="P0 [kPa]"
     )
     assert ax.get_ylabel() == "P0 [kPa]"
-    assert len(ax.lines) == 2
+    assert len(ax.lines) == 1
     plt.close("all")

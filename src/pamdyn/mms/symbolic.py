@@ -121,7 +121,8 @@ class MMSDerivation:
         import sympy as sp
 
         return "\n\n".join(
-            f"{k}:\n{sp.pretty(v, use_unicode=True)}" for k, v in self.equations().items()
+            f"{k}:\n{sp.pretty(v, use_unicode=True, wrap_line=False)}"
+            for k, v in self.equations().items()
         )
 
     def __str__(self) -> str:

@@ -131,6 +131,9 @@ def plot_transition_curves(
 ) -> Any:
     r"""Draw transition curves: the parameter against the two bounding frequencies (Hz).
 
+    The two branches are drawn as one line, closed across the tip of the tongue
+    between the two lowest parameter values where it is open.
+
     Parameters
     ----------
     curves : TransitionCurves
@@ -159,11 +162,16 @@ def plot_transition_curves(
     else:
         par = np.asarray(parameter)
     par = np.broadcast_to(par, np.shape(curves.Omega_lower)).reshape(-1)
+    lo = np.asarray(curves.frequency_lower_hz).reshape(-1)
+    hi = np.asarray(curves.frequency_upper_hz).reshape(-1)
+    ok = np.isfinite(lo) & np.isfinite(hi)
+    order = np.argsort(par[ok])
+    # one line: down the lower branch, across the tip, up the upper branch
+    xs = np.concatenate((lo[ok][order][::-1], hi[ok][order]))
+    ys = np.concatenate((par[ok][order][::-1], par[ok][order]))
     kw = {"color": "C3", "label": f"{curves.resonance}, order {curves.order}"}
     kw.update(style)
-    ax.plot(np.asarray(curves.frequency_lower_hz).reshape(-1), par, **kw)
-    kw.pop("label", None)
-    ax.plot(np.asarray(curves.frequency_upper_hz).reshape(-1), par, **kw)
+    ax.plot(xs, ys, **kw)
     ax.set_xlabel("excitation frequency [Hz]")
     ax.set_ylabel(parameter_label or "parameter")
     ax.legend(loc="best", fontsize="small")
