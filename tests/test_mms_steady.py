@@ -161,3 +161,15 @@ def test_frequency_response_needs_scalar_oscillator() -> None:
     )
     with pytest.raises(ValueError, match="scalar"):
         frequency_response_mms(osc)
+
+
+def test_principal_trivial_state_on_the_transition_curve_is_zero_not_nan() -> None:
+    """On det M = 0 (sigma^2 = p1^2/4 - 4 mu^2) a = 0 is still a fixed point (b = 0)."""
+    eps, mu, p1 = 0.1, 0.05, 1.0
+    sigma = np.sqrt(p1**2 / 4 - 4 * mu**2)
+    osc = NondimensionalOscillator(
+        eps=eps, mu=mu, p1=p1, p2=0.0, f1=0.0, f2=0.01, Omega=2 + eps * sigma
+    )
+    fp = fixed_points(osc, "principal")
+    assert float(fp.a) == 0.0
+    assert not bool(fp.stable)  # marginal: one eigenvalue is zero

@@ -208,3 +208,13 @@ def test_derive_rejects_bad_arguments(kwargs: dict[str, object], match: str) -> 
     resonance = kwargs.pop("resonance")
     with pytest.raises(ValueError, match=match):
         derive(resonance, **kwargs)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(("resonance", "index"), [
+    pytest.param(r, i, id=f"{r}-{i}") for r in ("simple", "principal") for i in range(3)
+])  # fmt: skip
+def test_polar_x1_equals_cartesian_x1(resonance: str, index: int) -> None:
+    point = random_points(6)[index]
+    d = derivation(resonance, "paper")
+    vals = subs_for(d, point)
+    assert float(d.x1_polar.subs(vals)) == pytest.approx(float(d.x1.subs(vals)), rel=1e-12)

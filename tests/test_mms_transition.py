@@ -178,3 +178,19 @@ def test_first_order_near_omega_1_warns_when_p1_dominates() -> None:
 def test_bad_arguments(args: tuple[str, int], match: str) -> None:
     with pytest.raises(ValueError, match=match):
         transition_frequencies(oscillator(0.1, 0.0, 1.0, 0.0, "simple"), *args)
+
+
+@pytest.mark.parametrize(("resonance", "mu", "p1", "p2"), [CASES[0], CASES[2], CASES[4]])
+def test_second_order_bounds_agree_with_pamdyn_floquet(
+    resonance: str, mu: float, p1: float, p2: float
+) -> None:
+    """Cross-check with the other engineer's pamdyn.floquet: unstable just inside each bound,
+    stable just outside (offset 5 x the O(eps^3) error bound 0.1 (eps p)^3)."""
+    floquet = pytest.importorskip("pamdyn.floquet")
+    eps = 0.1
+    lo, hi = bounds(resonance, 2, eps, mu, p1, p2)
+    d = 0.5 * (eps * max(abs(p1), abs(p2))) ** 3
+    W = np.array([lo - d, lo + d, hi - d, hi + d])
+    osc = NondimensionalOscillator(eps=eps, mu=mu, p1=p1, p2=p2, f1=0.0, f2=0.0, Omega=W)
+    result = floquet.floquet_analysis(osc)
+    assert np.asarray(result.stable).tolist() == [True, False, False, True]

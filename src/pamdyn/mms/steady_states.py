@@ -59,7 +59,9 @@ class FixedPoints:
         Excitation frequency ratio :math:`\Omega`.
     p, q, a, gamma : ndarray
         Cartesian and polar fixed point (a in units of the length scale,
-        γ in rad); NaN where :math:`\det M = 0` (no isolated fixed point).
+        γ in rad); NaN where the resonance is forced and :math:`\det M = 0`
+        (no fixed point).  The unforced trivial state is 0 even on a transition
+        curve, where it is one point of a line of neutral fixed points.
     eigenvalues : ndarray, shape (..., 2)
         Jacobian eigenvalues of the slow flow, per unit :math:`T_1 = \varepsilon\tau`.
     stable : ndarray of bool
@@ -153,9 +155,12 @@ def fixed_points(
     """
     flow = slow_flow(oscillator, resonance, variant=variant)
     det = flow.m11 * flow.m22 - flow.m12 * flow.m21
+    unforced = (flow.b1 == 0) & (flow.b2 == 0)  # the trivial state is always a fixed point
     with np.errstate(divide="ignore", invalid="ignore"):
         p = np.where(det != 0, -(flow.m22 * flow.b1 - flow.m12 * flow.b2) / det, np.nan)
         q = np.where(det != 0, -(flow.m11 * flow.b2 - flow.m21 * flow.b1) / det, np.nan)
+    p = np.where(unforced, 0.0, p)
+    q = np.where(unforced, 0.0, q)
     ev = flow.eigenvalues
     mu = np.broadcast_to(np.asarray(oscillator.mu), flow.sigma.shape)
     stable = ev.real.max(axis=-1) < -STABILITY_RTOL * np.maximum(mu, 1e-300)

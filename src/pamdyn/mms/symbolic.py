@@ -65,7 +65,10 @@ class MMSDerivation:
     polar : tuple of sympy.Expr
         :math:`(da/dT_1, d\gamma/dT_1)` with :math:`p = a\cos\gamma`, :math:`q = a\sin\gamma`.
     x1 : sympy.Expr
-        First-order correction, in :math:`p, q, \theta` (and c's).
+        First-order correction, in :math:`p, q, \theta` (and c's);
+        :math:`\theta = \Omega\tau/n`.
+    x1_polar : sympy.Expr
+        The same in :math:`a, \gamma, \theta`, the form of Eqs. (11) and (14).
     x : sympy.Expr
         Reconstruction :math:`x_r + x_0 + \varepsilon x_1` in terms of :math:`\varepsilon,
         p_i, f_i`.
@@ -85,6 +88,7 @@ class MMSDerivation:
     cartesian: tuple[Any, Any]
     polar: tuple[Any, Any]
     x1: Any
+    x1_polar: Any
     x: Any
     hill_block: Any = field(default=None)
     transition_condition: Any = field(default=None)
@@ -102,6 +106,7 @@ class MMSDerivation:
             "da/dT1": sp.Eq(sp.Derivative(sp.Function("a")(T1), T1), self.polar[0]),
             "dgamma/dT1": sp.Eq(sp.Derivative(sp.Function("gamma")(T1), T1), self.polar[1]),
             "x1": sp.Eq(sp.Symbol("x_1"), self.x1),
+            "x1 (polar)": sp.Eq(sp.Symbol("x_1"), self.x1_polar),
             "x": sp.Eq(sp.Symbol("x"), self.x),
         }
         for name in ("c0", "c1", "c2"):
@@ -157,6 +162,17 @@ def _tidy(expr: Any, g: Any) -> Any:
     out = out.subs(sp.sin(g) ** 2, (1 - sp.cos(2 * g)) / 2)
     out = out.subs(sp.cos(g) ** 2, (1 + sp.cos(2 * g)) / 2)
     return sp.expand(out)
+
+
+def _polar_x1(x1: Any, s: dict[str, Any]) -> Any:
+    """Rewrite x1 with p = a cos(gamma), q = a sin(gamma), one coefficient at a time."""
+    import sympy as sp
+
+    a, g = s["a"], s["gamma"]
+    e = sp.expand(x1.subs({s["p"]: a * sp.cos(g), s["q"]: a * sp.sin(g)}))
+    keys = [s["c0"], s["c1"], s["c2"], s["p1"], s["p2"]]
+    parts = sp.collect(e, keys, evaluate=False)
+    return sp.Add(*(k * sp.trigsimp(sp.factor(v)) for k, v in parts.items()))
 
 
 def _symbols() -> dict[str, Any]:
@@ -250,6 +266,7 @@ def _first_order(resonance: str, variant: str) -> MMSDerivation:
     da = _tidy((dP * sp.cos(g) + dQ * sp.sin(g)).subs(polar_sub), g)
     dg = _tidy((dQ * sp.cos(g) - dP * sp.sin(g)).subs(polar_sub) / a, g)
 
+    x1_polar = _polar_x1(x1, s)
     fo = _forcing(s, variant, n)
     csub = {c0: fo["c0"], c1: fo["c1"], c2: fo["c2"]}
     x_full = fo["offset"] + x0 + eps * x1.subs(csub)
@@ -265,6 +282,7 @@ def _first_order(resonance: str, variant: str) -> MMSDerivation:
         cartesian=(dP, dQ),
         polar=(da, dg),
         x1=x1,
+        x1_polar=x1_polar,
         x=x_full,
     )
 
@@ -352,6 +370,7 @@ def derive(resonance: str, order: int = 1, *, variant: str = "paper") -> MMSDeri
         cartesian=d.cartesian,
         polar=d.polar,
         x1=d.x1,
+        x1_polar=d.x1_polar,
         x=d.x,
         hill_block=block,
         transition_condition=sp.expand(block.det()),
