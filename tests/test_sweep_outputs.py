@@ -115,6 +115,40 @@ def test_steady_state_without_parametric_term_is_the_linear_closed_form(tmp_path
     np.testing.assert_allclose(ds["steady_amplitude"], 0.0, atol=1e-15)
 
 
+@pytest.mark.parametrize("resonance", ["simple", "principal"])
+def test_mms_without_excitation_is_the_static_offset(tmp_path, resonance):
+    # P0 = 0: p1 = p2 = f2 = 0, the slow flow has the trivial fixed point a = 0 and the
+    # mean is the static offset; with damping it is stable
+    pytest.importorskip("pamdyn.mms")
+    spec = SweepSpec(
+        design=Grid(axes={"stiffness": [9e3, 14e3]}),
+        fixed={"P0": 0.0, "frequency_ratio": 1.0 if resonance == "simple" else 2.0},
+        outputs=("mms",),
+        options={"mms": {"resonance": resonance}},
+    )
+    ds = run_sweep(spec, tmp_path / "mms.nc")
+    np.testing.assert_allclose(ds["mms_amplitude"], 0.0, atol=1e-15)
+    np.testing.assert_allclose(
+        ds["mms_mean"], static_offset(np.array([9e3, 14e3]), 3e4, 0.0), rtol=1e-12
+    )
+    assert ds["mms_stable"].values.all()
+
+
+def test_mms_simple_resonance_amplitude_is_f2_over_2mu(tmp_path):
+    # at Omega = 1 with the parametric terms negligible the forced amplitude of the slow
+    # flow is |eps f2| / (2 eps mu) (Eqs. 9-10 at sigma = 0, p1 = p2 = 0): with
+    # d2 = 1e-3 N/Pa, P0 = 1 Pa: eps f2 L = -d2 P0 / (m omega0^2); c2 = c3 = 0 remove p1, p2
+    pytest.importorskip("pamdyn.mms")
+    spec = SweepSpec(
+        design=Grid(axes={"stiffness": [9e3, 14e3]}),
+        fixed={"P0": 1.0, "c2": 0.0, "c3": 0.0},
+        outputs=("mms",),
+    )
+    ds = run_sweep(spec, tmp_path / "mms.nc")
+    K = np.array([9e3, 14e3]) + C1 / LMAX
+    np.testing.assert_allclose(ds["mms_amplitude"], D2 * 1.0 / K / (2 * 0.1 * 0.02), rtol=1e-12)
+
+
 def test_transient_at_rest_in_equilibrium_stays_there(tmp_path):
     # P0 = 0 and a start at rest at x = eps f1: the exact solution is constant
     spec = SweepSpec(

@@ -19,8 +19,9 @@ True
 
 Built-in outputs (see `OUTPUTS`): ``static_offset`` and ``scales`` (core
 only), ``transient`` (integration of Eq. (7) and measures over a window,
-`pamdyn.metrics`), ``stability`` (`pamdyn.floquet`) and ``steady`` (harmonic
-balance, `pamdyn.steady`).  Outputs whose module is missing report it in
+`pamdyn.metrics`), ``stability`` (`pamdyn.floquet`), ``steady`` (harmonic
+balance, `pamdyn.steady`) and ``mms`` (first-order multiple scales,
+`pamdyn.mms`).  Outputs whose module is missing report it in
 `available_outputs` and are refused by `check_available`.
 
 `evaluate_chunk` computes the requested outputs for a chunk in one vectorised
@@ -544,6 +545,17 @@ def _steady(model: SweepModel, *, tol: float, max_harmonics: int) -> dict[str, A
     }
 
 
+def _mms(model: SweepModel, *, resonance: str, variant: str) -> dict[str, ArrayLike]:
+    mms = importlib.import_module("pamdyn.mms")
+    fp = mms.fixed_points(model.oscillator, resonance, variant=variant)
+    L = np.asarray(model.oscillator.length)
+    return {
+        "mms_mean": np.asarray(fp.mean) * L,  # Eq. (11) or (14)
+        "mms_amplitude": np.asarray(fp.a) * L,
+        "mms_stable": fp.stable,
+    }
+
+
 register_output(
     Output(
         name="static_offset",
@@ -662,5 +674,34 @@ register_output(
         compute=_steady,
         requires=("pamdyn.steady", "pamdyn.floquet"),
         defaults={"tol": 1e-10, "max_harmonics": 512},
+    )
+)
+register_output(
+    Output(
+        name="mms",
+        description="first-order multiple-scales estimate (pamdyn.mms.fixed_points) near "
+        "Omega = 1 (resonance='simple') or Omega = 2 ('principal'); valid for small eps and "
+        "small detuning only",
+        variables=(
+            Variable(
+                name="mms_mean",
+                units="m",
+                long_name="MMS mean position of the steady state (Eq. 11 or 14)",
+            ),
+            Variable(
+                name="mms_amplitude",
+                units="m",
+                long_name="MMS amplitude a of the slow-flow fixed point (Eqs. 9-10 or 12-13)",
+            ),
+            Variable(
+                name="mms_stable",
+                units="1",
+                long_name="slow-flow fixed point stable (Jacobian eigenvalues)",
+                dtype="bool",
+            ),
+        ),
+        compute=_mms,
+        requires=("pamdyn.mms",),
+        defaults={"resonance": "simple", "variant": "offset"},
     )
 )
