@@ -173,3 +173,17 @@ def test_principal_trivial_state_on_the_transition_curve_is_zero_not_nan() -> No
     fp = fixed_points(osc, "principal")
     assert float(fp.a) == 0.0
     assert not bool(fp.stable)  # marginal: one eigenvalue is zero
+
+
+@pytest.mark.parametrize("sigma", [-0.4, -0.1, 0.0, 0.2, 0.5])
+def test_simple_fixed_point_equals_closed_form(sigma: float) -> None:
+    """a^2 = c1^2 [mu^2 + (sigma - p2/4)^2] / (4 [mu^2 + sigma^2 - p2^2/16]^2), solved by
+    hand from the slow flow p' = -mu p - (sigma + p2/4) q - c1/2, q' = (sigma - p2/4) p - mu q."""
+    eps, mu, p2, f2 = 0.1, 0.05, 0.3, -0.2
+    osc = NondimensionalOscillator(
+        eps=eps, mu=mu, p1=0.0, p2=p2, f1=0.0, f2=f2, Omega=1 + eps * sigma
+    )
+    det = mu**2 + sigma**2 - p2**2 / 16
+    expected = abs(f2) / 2 * np.sqrt(mu**2 + (sigma - p2 / 4) ** 2) / abs(det)
+    assert float(fixed_points(osc, "simple").a) == pytest.approx(expected, rel=1e-13)
+    assert bool(fixed_points(osc, "simple").stable) is (det > 0)
