@@ -43,6 +43,7 @@ def _pct(values: np.ndarray) -> str:
 
 
 def static_means() -> None:
+    """Print the static mean eps*f1 of each case against the printed means."""
     data = paper.load_paper()
     print("Static mean eps*f1 (mm) against the printed means (mm):")
     print("case   eps*f1   simple  (diff)   principal (diff)")
@@ -57,6 +58,7 @@ def static_means() -> None:
 
 
 def steady_amplitudes() -> None:
+    """Print the exact steady amplitudes at exact resonance against the printed ones."""
     try:
         from pamdyn.steady import periodic_steady_state
     except ImportError as exc:
@@ -77,6 +79,7 @@ def steady_amplitudes() -> None:
 
 
 def search(resonance: paper.Resonance, quick: bool, top: int) -> None:
+    """Score the grid of definitions for one resonance and print the best."""
     sigmas = (0.0,) if quick else (-1.0, -0.5, 0.0, 0.5, 1.0)
     step = 0.5 if quick else 0.25
     grid = paper.definition_grid(
@@ -117,6 +120,7 @@ def search(resonance: paper.Resonance, quick: bool, top: int) -> None:
 
 
 def main() -> None:
+    """Run the whole investigation."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="sigma = 0 only, T step 0.5")
     parser.add_argument("--top", type=int, default=8, help="how many best definitions to print")

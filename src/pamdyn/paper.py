@@ -50,6 +50,8 @@ from pamdyn.pressure import HarmonicPressure
 from pamdyn.system import NondimensionalDamping, PAMSystem
 
 __all__ = [
+    "LONG_RUN_PERIODS",
+    "LONG_RUN_WINDOW",
     "MEASURES",
     "MEASURE_KEYS",
     "NOMINAL_OMEGA",
@@ -71,8 +73,6 @@ __all__ = [
     "definition_grid",
     "load_paper",
     "paper_definition",
-    "LONG_RUN_PERIODS",
-    "LONG_RUN_WINDOW",
     "reproduce_table2",
     "search_definitions",
     "transient_measures",
@@ -604,7 +604,7 @@ def _integrate_key(
             r = simulate(
                 dataclasses.replace(batch, f1=np.zeros_like(x_eq)),
                 tau_end=tau_end,
-                initial=(y0, np.zeros_like(x_eq)),  # type: ignore[arg-type]
+                initial=(y0, np.zeros_like(x_eq)),  # type: ignore[arg-type, unused-ignore]
                 samples_per_period=samples_per_period,
             )
             x = r.x + x_eq[:, None]
@@ -705,7 +705,7 @@ def definition_grid(
     f2_signs: tuple[F2Sign, ...] = ("derived", "flipped"),
     forcings: tuple[Forcing, ...] = ("eq7", "uncoupled"),
     sigmas: tuple[float, ...] = (0.0,),
-    window_ends: tuple[float, ...] = tuple(float(T) for T in np.arange(2.0, 60.01, 0.25)),
+    window_ends: tuple[float, ...] = tuple(np.arange(2.0, 60.01, 0.25).tolist()),
     measures: tuple[Measure, ...] = MEASURE_KEYS,
 ) -> tuple[TransientDefinition, ...]:
     """Return every combination of the given choices as `TransientDefinition` records.
@@ -812,9 +812,10 @@ def _stack(oscs: list[NondimensionalOscillator]) -> NondimensionalOscillator:
 
 # ================================================================ the full study
 #: Options of the long direct integration of `reproduce_table2`.
-LONG_RUN_PERIODS = 300
+LONG_RUN_PERIODS = 200
 LONG_RUN_WINDOW = 10
-_LONG_RUN_RTOL = 1e-9
+_LONG_RUN_RTOL = 1e-8
+_LONG_RUN_ATOL = 1e-9  # m: the swings are >= 0.3 mm
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -845,6 +846,8 @@ class CaseResult:
         Exact periodic steady state of Eq. (7) as printed (harmonic balance);
         it exists for every case, but where the trivial state is unstable no
         motion approaches it.
+    steady_swing : float or None
+        Peak-to-peak excursion (max - min) of that steady state.
     long_mean, long_amplitude : float
         Direct integration of Eq. (7) as printed from equilibrium: the last
         `LONG_RUN_WINDOW` of `LONG_RUN_PERIODS` excitation periods.
@@ -873,6 +876,7 @@ class CaseResult:
     mms_offset_amplitude: float | None
     steady_mean: float | None
     steady_amplitude: float | None
+    steady_swing: float | None
     long_mean: float
     long_amplitude: float
     long_growth: float
@@ -897,7 +901,7 @@ def verdicts(
     case: PaperCase,
     *,
     stable: bool | None,
-    steady_amplitude: float | None,
+    steady_swing: float | None,
     long_growth: float,
     lmax: float,
 ) -> tuple[str, ...]:
@@ -909,8 +913,8 @@ def verdicts(
         The Table 2 row (for the pressure check).
     stable : bool or None
         Floquet stability of the trivial state (None: unknown).
-    steady_amplitude : float or None
-        Steady-state amplitude in m (None: unknown).
+    steady_swing : float or None
+        Peak-to-peak excursion of the steady state in m (None: unknown).
     long_growth : float
         Amplitude growth over the last windows of the long run (see `CaseResult`).
     lmax : float
@@ -925,7 +929,7 @@ def verdicts(
     Examples
     --------
     >>> case = load_paper().case(3)
-    >>> verdicts(case, stable=False, steady_amplitude=None, long_growth=2.0, lmax=0.074)[0]
+    >>> verdicts(case, stable=False, steady_swing=None, long_growth=2.0, lmax=0.074)[0]
     'grows without bound: parametric instability'
     """
     out: list[str] = []
@@ -933,9 +937,9 @@ def verdicts(
         out.append("grows without bound: parametric instability")
     elif stable is None and long_growth > 1.01:
         out.append("still growing at the end of the long run (no Floquet check available)")
-    if steady_amplitude is not None and stable is not False and steady_amplitude > lmax:
+    if steady_swing is not None and stable is not False and steady_swing > lmax:
         out.append(
-            f"steady swing exceeds the muscle length (amplitude {steady_amplitude * 1e3:.0f} mm"
+            f"steady swing exceeds the muscle length (max - min = {steady_swing * 1e3:.0f} mm"
             f" > lmax = {lmax * 1e3:.0f} mm)"
         )
     if case.pressure_goes_negative:
@@ -966,23 +970,23 @@ def _try_floquet(
 
 def _try_steady(
     osc: NondimensionalOscillator, n: int
-) -> tuple[list[float | None], list[float | None], str | None]:
-    """Return per-case (mean, amplitude) in m of the exact steady state, and why-unavailable."""
+) -> tuple[list[float | None], list[float | None], list[float | None], str | None]:
+    """Return per-case (mean, amplitude, swing) in m of the exact steady state, and why not."""
     none: list[float | None] = [None] * n
     try:
         from pamdyn.steady import periodic_steady_state
     except ImportError as exc:
-        return none, none, f"exact steady state: pamdyn.steady not available ({exc})"
+        return none, none, none, f"exact steady state: pamdyn.steady not available ({exc})"
     try:
         res = periodic_steady_state(osc, check_stability=False)
         L = np.broadcast_to(np.asarray(osc.length, dtype=float), (n,))
-        mean = np.broadcast_to(np.asarray(res.mean, dtype=float), (n,)) * L
-        amp = np.broadcast_to(np.asarray(res.amplitude, dtype=float), (n,)) * L
-        means = [float(v) if np.isfinite(v) else None for v in mean]
-        amps = [float(v) if np.isfinite(v) else None for v in amp]
-        return means, amps, None
+        out = []
+        for field_ in (res.mean, res.amplitude, res.peak_to_peak):
+            vals = np.broadcast_to(np.asarray(field_, dtype=float), (n,)) * L
+            out.append([float(v) if np.isfinite(v) else None for v in vals])
+        return out[0], out[1], out[2], None
     except Exception as exc:
-        return none, none, f"exact steady state failed: {type(exc).__name__}: {exc}"
+        return none, none, none, f"exact steady state failed: {type(exc).__name__}: {exc}"
 
 
 def _try_mms(
@@ -1053,6 +1057,7 @@ def _long_run(
             initial="equilibrium",
             samples_per_period=samples_per_period,
             rtol=_LONG_RUN_RTOL,
+            atol=_LONG_RUN_ATOL,
         )
     n_win = window * samples_per_period
     last = r.x[..., -n_win - 1 :]
@@ -1070,7 +1075,7 @@ def reproduce_table2(
     cases: tuple[PaperCase, ...] | None = None,
     long_periods: int = LONG_RUN_PERIODS,
     long_window: int = LONG_RUN_WINDOW,
-    samples_per_period: int = 64,
+    samples_per_period: int = 32,
 ) -> tuple[CaseResult, ...]:
     """Return every answer pamdyn has for the cases of Table 2 of [1]_ at one resonance.
 
@@ -1123,7 +1128,7 @@ def reproduce_table2(
     stable, mult, rate, why = _try_floquet(batch, n)
     if why:
         missing.append(why)
-    s_mean, s_amp, why = _try_steady(batch, n)
+    s_mean, s_amp, s_swing, why = _try_steady(batch, n)
     if why:
         missing.append(why)
     mp_mean, mp_amp, why = _try_mms(cs, resonance, definition, "paper")
@@ -1148,6 +1153,7 @@ def reproduce_table2(
             mms_offset_amplitude=mo_amp[i],
             steady_mean=s_mean[i],
             steady_amplitude=s_amp[i],
+            steady_swing=s_swing[i],
             long_mean=float(l_mean[i]),
             long_amplitude=float(l_amp[i]),
             long_growth=float(growth[i]),
@@ -1157,7 +1163,7 @@ def reproduce_table2(
             verdicts=verdicts(
                 c,
                 stable=stable[i],
-                steady_amplitude=s_amp[i],
+                steady_swing=s_swing[i],
                 long_growth=float(growth[i]),
                 lmax=lmax,
             ),

@@ -75,6 +75,16 @@ class ReproductionResult:
     elapsed_s: float
 
 
+@dataclass(frozen=True, slots=True, kw_only=True)
+class _Row:
+    """One member of a batched time response (t [s], tau, x [m], v [m/s])."""
+
+    t: Any
+    tau: Any
+    x: Any
+    v: Any
+
+
 def _figure_panels(
     resonance: paper.Resonance, cases: tuple[int, ...]
 ) -> tuple[list[Any], list[str]]:
@@ -85,10 +95,15 @@ def _figure_panels(
     data = paper.load_paper()
     panels: list[Any] = []
     missing: list[str] = []
-    for number in cases:
-        case = data.case(number)
+    chosen = [data.case(number) for number in cases]
+    batch = paper._stack([paper.case_oscillator(c, resonance) for c in chosen])
+    both = simulate(
+        batch, periods=FIGURE_PERIODS[resonance], samples_per_period=32, rtol=1e-9, atol=1e-10
+    )
+    for i, case in enumerate(chosen):
         osc = paper.case_oscillator(case, resonance)
-        num = simulate(osc, periods=FIGURE_PERIODS[resonance], samples_per_period=48)
+        t_row = both.t[i] if np.ndim(both.t) > 1 else both.t
+        num = _Row(t=t_row, tau=both.tau, x=both.x[i], v=both.v[i])
         mms: list[tuple[str, Any]] = []
         note = ""
         try:
@@ -100,13 +115,15 @@ def _figure_panels(
                     ("paper", "MMS, paper's variant"),
                     ("offset", "MMS, corrected"),
                 ):
-                    mms.append((label, mms_response(osc, resonance, variant=variant, tau=num.tau)))
+                    mms.append(
+                        (label, mms_response(osc, resonance, variant=variant, tau=both.tau))
+                    )
         except Exception as exc:  # MMS missing or failing: draw the rest, say so
             note = f"MMS not available: {type(exc).__name__}"
             missing.append(f"Figs. 3-4 MMS curves: {type(exc).__name__}: {exc}")
         label = (
             f"k = {case.stiffness / 1e3:g} kN/m, P0 = {case.P0 / 1e3:g} kPa, "
-            f"Pm = {case.Pm / 1e3:g} kPa (case {number})"
+            f"Pm = {case.Pm / 1e3:g} kPa (case {case.number})"
         )
         panels.append(FigurePanel(label=label, numerical=num, mms=tuple(mms), note=note))
     return panels, missing
@@ -133,7 +150,7 @@ def _stability_map(results: tuple[paper.CaseResult, ...]) -> tuple[Any, str | No
                 mean=30e3,
             )
         fig, ax = plt.subplots(figsize=(10, 5.5), layout="constrained")
-        plot_stability_chart(chart, ax=ax)
+        plot_stability_chart(chart, ax=ax, rasterized=True)
     except Exception as exc:
         return None, f"stability map failed: {type(exc).__name__}: {exc}"
     points = [
@@ -236,8 +253,10 @@ def run_reproduction(
                 missing.append(why)
 
     step("scoring the definitions of Table 2", 0.45)
-    family = {res: _family_scores(res) for res in paper.RESONANCES}
-    definitions = {res: paper.paper_definition(res) for res in paper.RESONANCES}
+    family: dict[str, dict[str, float]] = {res: _family_scores(res) for res in paper.RESONANCES}
+    definitions: dict[str, paper.TransientDefinition] = {
+        res: paper.paper_definition(res) for res in paper.RESONANCES
+    }
     scores: dict[str, paper.DefinitionScore | None] = {
         res: paper.search_definitions(res, (definitions[res],))[0] for res in paper.RESONANCES
     }
@@ -245,8 +264,8 @@ def run_reproduction(
     step("Figures 3 and 4", 0.6)
     images: list[report.Image] = []
     for fig_spec, res in zip(data.figures, paper.RESONANCES, strict=True):
-        panels, why = _figure_panels(res, fig_spec.cases)
-        missing += [w for w in why if w not in missing]
+        panels, fig_missing = _figure_panels(res, fig_spec.cases)
+        missing += [w for w in fig_missing if w not in missing]
         fig = plot_paper_figure(panels, title=f"{fig_spec.title} (pamdyn)")
         stem = "figure3" if fig_spec.key == "fig3" else "figure4"
         png, name = _save(fig, out, stem, files)
@@ -271,7 +290,7 @@ def run_reproduction(
                 filename=name,
                 data=png,
                 mime="image/png",
-                caption="Floquet stability map of the Table 1 system with the Table 2 cases marked",
+                caption="Floquet stability map of the Table 1 system, Table 2 cases marked",
             )
         )
 
