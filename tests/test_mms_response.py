@@ -187,3 +187,11 @@ def test_no_warning_for_table1() -> None:
         warnings.simplefilter("error")
         mms_response(table1("simple"), "simple", tau_end=1.0)
         mms_response(table1("principal"), "principal", tau_end=1.0)
+
+
+def test_user_tau_array_is_not_frozen_or_shared() -> None:
+    tau = np.linspace(0.0, 10.0, 11)
+    mms = mms_response(table1("simple"), "simple", tau=tau)
+    assert tau.flags.writeable
+    assert not mms.tau.flags.writeable
+    assert not np.shares_memory(tau, mms.tau)

@@ -218,7 +218,7 @@ def mms_response(
     else:
         if tau_end is not None or periods is not None:
             raise ValueError("give `tau` or one of `tau_end`/`periods`, not both.")
-        t_nd = np.asarray(_validate.finite("tau", tau), dtype=np.float64).reshape(-1)
+        t_nd = np.array(_validate.finite("tau", tau), dtype=np.float64).reshape(-1)  # a copy
     L = np.broadcast_to(np.asarray(osc.length, dtype=np.float64), shape)
     w0 = np.broadcast_to(np.asarray(osc.omega0, dtype=np.float64), shape)
     if slow_initial is not None:
