@@ -38,7 +38,7 @@ def dask_client():
     """One local Dask cluster for the module: 2 single-threaded worker processes."""
     distributed = pytest.importorskip("distributed")
     cluster = distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
     )
     client = distributed.Client(cluster)
     yield client
@@ -125,3 +125,12 @@ def test_process_pool_bounds_in_flight_tasks():
     with ProcessPoolExecutor(max_workers=1, max_pending=1) as pool:
         got = sorted(pool.map_unordered(abs, [(i, -i) for i in range(4)]))
     assert got == [(i, i) for i in range(4)]
+
+
+def test_dask_executor_starts_and_closes_its_own_local_cluster():
+    # threads in this process: quick to start; the tasks here do not touch numba
+    with DaskExecutor(n_workers=1, processes=False) as ex:
+        got = sorted(ex.map_unordered(abs, [(i, -i) for i in range(3)]))
+        client = ex.client
+    assert got == [(0, 0), (1, 1), (2, 2)]
+    assert client.status == "closed"

@@ -249,7 +249,7 @@ class DaskExecutor(_Closing):
             if self.address is not None:
                 self._client = distributed.Client(self.address)
             else:
-                options = {"dashboard_address": None, **self.cluster_options}
+                options = {"dashboard_address": ":0", **self.cluster_options}  # any free port
                 self._cluster = distributed.LocalCluster(
                     n_workers=self.n_workers or os.cpu_count() or 1,
                     threads_per_worker=self.threads_per_worker,
