@@ -13,6 +13,8 @@ import warnings
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from pamdyn import ModelValidityWarning, NondimensionalOscillator, PAMSystem, simulate
 from pamdyn.mms import mms_response, slow_flow
@@ -195,3 +197,28 @@ def test_user_tau_array_is_not_frozen_or_shared() -> None:
     assert tau.flags.writeable
     assert not mms.tau.flags.writeable
     assert not np.shares_memory(tau, mms.tau)
+
+
+@given(
+    resonance=st.sampled_from(["simple", "principal"]),
+    variant=st.sampled_from(["paper", "offset"]),
+    eps=st.floats(0.01, 0.15),
+    mu=st.floats(0.0, 1.0),
+    p1=st.floats(-1.2, 1.2),
+    p2=st.floats(-1.2, 1.2),
+    f1=st.floats(-1.0, 1.0),
+    f2=st.floats(-1.0, 1.0),
+    sigma=st.floats(-0.6, 0.6),
+    x0=st.floats(-2.0, 2.0),
+    v0=st.floats(-2.0, 2.0),
+)
+def test_initial_state_is_matched_exactly_everywhere(
+    resonance: str, variant: str, eps: float, mu: float, p1: float, p2: float,
+    f1: float, f2: float, sigma: float, x0: float, v0: float,
+) -> None:  # fmt: skip
+    """Invariant: the reconstruction starts at the requested state for any parameters."""
+    W = CENTRE[resonance] + eps * sigma
+    osc = NondimensionalOscillator(eps=eps, mu=mu, p1=p1, p2=p2, f1=f1, f2=f2, Omega=W)
+    mms = mms_response(osc, resonance, variant=variant, tau=[0.0, 1.0], initial=(x0, v0))
+    assert mms.x[0] == pytest.approx(x0, abs=1e-12)
+    assert mms.v[0] == pytest.approx(v0, abs=1e-12)
