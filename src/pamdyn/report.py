@@ -337,7 +337,8 @@ def terminal_table(results: Sequence[CaseResult]) -> str:
                 f"{_mm(r.reported_amplitude):>10} {_mm(r.transient_amplitude, 3):>7} "
                 f"{_rel(r.transient_amplitude, r.reported_amplitude):>6} "
                 f"{_mm(r.mms_paper_amplitude, 3):>8} {_mm(r.mms_offset_amplitude, 3):>8} | "
-                f"{_mm(r.steady_amplitude, 1):>10} | {'; '.join(r.verdicts)}"
+                f"{_mm(r.steady_amplitude, 1 if (r.steady_amplitude or 0) > 0.01 else 3):>10} | "
+                f"{'; '.join(r.verdicts)}"
             )
         lines.append("")
     return "\n".join(lines)

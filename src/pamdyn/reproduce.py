@@ -43,6 +43,10 @@ FIGURE_PERIODS = {"simple": 40, "principal": 80}
 #: Grid of the stability map: frequencies (Hz) × P0 (Pa).
 MAP_FREQUENCIES_HZ = np.linspace(0.5, 14.0, 271)
 MAP_P0_PA = np.linspace(0.0, 70e3, 141)
+#: Length of the long direct integration of each case, in excitation periods.
+LONG_RUN_PERIODS = paper.LONG_RUN_PERIODS
+#: Window ends (tau) of the small definition search shown in the report.
+SCORE_WINDOW_ENDS = tuple(np.arange(4.0, 40.01, 1.0).tolist())
 
 Progress = Callable[[str, float], None]
 
@@ -192,7 +196,7 @@ def _family_scores(resonance: paper.Resonance) -> dict[str, float]:
     grid = paper.definition_grid(
         initials=("equilibrium",),
         f2_signs=("derived",),
-        window_ends=tuple(float(T) for T in np.arange(4.0, 40.01, 1.0)),
+        window_ends=SCORE_WINDOW_ENDS,
         measures=("half-range", "mean-minus-min", "max-deviation"),
     )
     scores = paper.search_definitions(resonance, grid, samples_per_period=128)
@@ -243,9 +247,9 @@ def run_reproduction(
     missing: list[str] = []
 
     step("Table 2, simple resonance (Omega = 1)", 0.0)
-    simple = paper.reproduce_table2("simple")
+    simple = paper.reproduce_table2("simple", long_periods=LONG_RUN_PERIODS)
     step("Table 2, principal parametric resonance (Omega = 2)", 0.25)
-    principal = paper.reproduce_table2("principal")
+    principal = paper.reproduce_table2("principal", long_periods=LONG_RUN_PERIODS)
     results = simple + principal
     for r in results:
         for why in r.unavailable:
