@@ -81,6 +81,10 @@ _FloatArray: TypeAlias = NDArray[np.float64]
 _KAPPA = 0.18
 #: Modulation depth (|beta1| + |beta2|)/max(|alpha|, 1) at which the step gain is 1.
 _MODULATION_REF = 0.35
+#: Quadrature nodes of the growth exponent G (only where w < 0 somewhere).
+_GROWTH_NODES = 32
+#: Cap on G: beyond exp(30) the trace is far from +-2 and needs no extra steps.
+_GROWTH_CAP = 30.0
 #: Largest |h^2 w| the truncated exponential series is exact for (see kernels).
 _MAX_PHASE_SQ = 0.2
 #: Points per structure-of-arrays chunk in the compiled kernels.
@@ -148,6 +152,22 @@ def steps_per_period(
     gain = np.clip((_MODULATION_REF / np.maximum(relative, 1e-300)) ** (1.0 / 3.0), 1.0, 2.0)
     h = _KAPPA * gain / (np.sqrt(w) + 2.0 * W)
     h = np.minimum(h, math.sqrt(_MAX_PHASE_SQ) / np.sqrt(np.maximum(w, 1e-300)))
+    # Where w < 0 during part of the period the solutions grow like exp(G) inside it,
+    # G = int sqrt(max(0, -w)) ds over half a period, and the trace (which stays O(1)
+    # near a transition) is a difference of O(exp(G)) terms: shrink h by exp(-G/6).
+    signed = np.asarray(stiffness, dtype=np.float64)
+    negative = np.broadcast_to(signed - beta < 0.0, h.shape)
+    if np.any(negative):
+        h = np.array(h, dtype=np.float64, copy=True)
+        idx = np.flatnonzero(negative.reshape(-1))
+        k = (np.arange(_GROWTH_NODES) + 0.5) * (math.pi / _GROWTH_NODES)
+        flat = [
+            np.broadcast_to(v, h.shape).reshape(-1)[idx]
+            for v in (signed, sin_coeff, cos2_coeff, W)
+        ]
+        ws = flat[0][:, None] + flat[1][:, None] * np.cos(k) - flat[2][:, None] * np.cos(2.0 * k)
+        G = np.sqrt(np.maximum(-ws, 0.0)).mean(axis=1) * (math.pi / flat[3])
+        h.reshape(-1)[idx] *= np.exp(-np.minimum(G, _GROWTH_CAP) / 6.0)
     half = np.ceil(np.pi / (W * h)).astype(np.int64)
     return np.asarray(2 * _quantise(np.maximum(half, 2)), dtype=np.int64)
 

@@ -97,7 +97,9 @@ def plot_stability_chart(
     matplotlib.axes.Axes
         The axes.
     """
-    chart_: StabilityChart = getattr(chart, "chart", chart)
+    from pamdyn.charts import SafeOperatingMap
+
+    chart_ = chart.chart if isinstance(chart, SafeOperatingMap) else chart
     ax = _axes(ax)
     x, xlabel = chart_.display("x")
     y, ylabel = chart_.display("y")
