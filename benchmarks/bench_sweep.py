@@ -10,8 +10,10 @@ small warm-up sweep (process start, imports, numba cache load), which is not tim
 The report gives points/s, the speed-up over the in-process run measured in the same
 invocation, and the scaling efficiency speed-up / workers.
 
-numba's own thread pool is limited to one thread (NUMBA_NUM_THREADS=1, unless set), so
-that "in-process" means one core and the efficiency measures the executors, not numba.
+numba's and OpenBLAS's thread pools are limited to one thread (NUMBA_NUM_THREADS=1,
+OPENBLAS_NUM_THREADS=1, OMP_NUM_THREADS=1, unless set), so that "in-process" means one core
+and the efficiency measures the executors, not the libraries' threads.  The load average
+is printed before and after: on a machine busy with other work the ratios mean little.
 """
 
 from __future__ import annotations
@@ -23,7 +25,8 @@ import tempfile
 import time
 from pathlib import Path
 
-os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+for _var in ("NUMBA_NUM_THREADS", "OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 
 def _spec(n: int, chunk_size: int):
@@ -73,6 +76,8 @@ def main() -> None:
         f"{os.cpu_count()} cores, Python {platform.python_version()}, "
         f"NUMBA_NUM_THREADS={os.environ['NUMBA_NUM_THREADS']}"
     )
+    load0 = os.getloadavg()[0]
+    print(f"load average before: {load0:.2f} on {os.cpu_count()} cores")
     with tempfile.TemporaryDirectory(prefix="pamdyn-bench-") as tmp:
         root = Path(tmp)
         base = _run("in-process (serial)", SerialExecutor(), args.points, args.chunk_size, root)
@@ -85,6 +90,11 @@ def main() -> None:
             rates[f"Dask LocalCluster x{w}"] = _run(
                 f"Dask LocalCluster x{w}", dask, args.points, args.chunk_size, root
             )
+    load1 = os.getloadavg()[0]
+    print(f"load average after: {load1:.2f} on {os.cpu_count()} cores")
+    if max(load0, load1) > 0.5 * (os.cpu_count() or 1):
+        print("WARNING: the machine was busy with other work; the ratios below are not the")
+        print("executors' scaling. Run again on an idle machine.")
     print("speed-up over in-process, and scaling efficiency (speed-up / workers):")
     for name, rate in rates.items():
         print(f"  {name:<22} x{rate / base:5.2f}   efficiency {rate / base / w:6.1%}")

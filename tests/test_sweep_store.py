@@ -192,3 +192,12 @@ def test_log_survives_a_cut_last_line(tmp_path):
         fh.write('{"event": "writ')  # a kill in the middle of a log write
     assert [e["event"] for e in store.events()] == ["created"]
     assert time.time() - store.events()[0]["time"] < 60
+
+
+def test_resume_of_a_finished_sweep_whose_parts_were_removed_is_refused(tmp_path):
+    import shutil
+
+    run_sweep(_spec(), tmp_path / "a.nc")
+    shutil.rmtree(SweepStore(tmp_path / "a.nc").parts)
+    with pytest.raises(FileExistsError, match="nothing to resume"):
+        run_sweep(_spec(), tmp_path / "a.nc", resume=True)

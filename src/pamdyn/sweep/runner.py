@@ -122,6 +122,12 @@ def run_sweep(
             raise ValueError("`spec` may be None only with resume=True.")
         spec = store.spec()
     check_available(spec.outputs)
+    if resume and not store.exists and store.path.exists():
+        raise FileExistsError(
+            f"{store.path} exists but its parts directory {store.parts} does not, so there is "
+            "nothing to resume (the sweep was finished and its parts removed); pass "
+            "overwrite=True to compute it again."
+        )
     if resume and store.exists:
         store.check_spec(spec)
         removed = store.clean_temporary()
