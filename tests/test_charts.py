@@ -17,8 +17,13 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from pamdyn import HarmonicPressure, ModelValidityWarning, NondimensionalOscillator, PAMSystem
-from pamdyn import charts
+from pamdyn import (
+    HarmonicPressure,
+    ModelValidityWarning,
+    NondimensionalOscillator,
+    PAMSystem,
+    charts,
+)
 from pamdyn.floquet import floquet_analysis
 
 
