@@ -172,3 +172,23 @@ def test_example_spec_is_the_design_map_of_the_issue():
 def test_missing_file_is_a_case_error(tmp_path):
     with pytest.raises(CaseError, match="no such sweep file"):
         load_sweep_spec(tmp_path / "absent.toml")
+
+
+def test_toml_points_and_sample_designs():
+    pts = parse_sweep_spec({"points": {"k": ["8 N/mm", "9 N/mm"], "pressure.mean": [2e4, 3e4]}})
+    assert isinstance(pts.design, PointList)
+    np.testing.assert_allclose(pts.design.points["stiffness"], [8e3, 9e3], rtol=1e-15)
+    smp = parse_sweep_spec(
+        {
+            "sample": {
+                "method": "latin_hypercube",
+                "n": 10,
+                "seed": 4,
+                "ranges": {"P0": ["1 kPa", "10 kPa"]},
+            },
+            "outputs": "static_offset",
+        }
+    )
+    assert isinstance(smp.design, Sample)
+    assert smp.design.ranges == {"P0": (1e3, 1e4)}
+    assert smp.outputs == ("static_offset",)

@@ -121,8 +121,10 @@ def test_resumed_sweep_is_identical_to_an_uninterrupted_one(interrupted):
 def test_no_chunk_was_computed_twice(interrupted):
     events = interrupted["store"].events()
     written = collections.Counter(e["chunk"] for e in events if e["event"] == "written")
-    assert sorted(written) == list(range(20))
-    assert set(written.values()) == {1}
+    assert max(written.values()) == 1
+    # every chunk was logged once -- except, possibly, one whose file was renamed into
+    # place just before the kill and whose log line was lost: it is on disk, not redone
+    assert set(written) | interrupted["done_at_kill"] == set(range(20))
     # and the chunks on disk at the kill were not redone after the resume
     resumed_at = next(i for i, e in enumerate(events) if e["event"] == "resumed")
     after = {e["chunk"] for e in events[resumed_at:] if e["event"] == "written"}

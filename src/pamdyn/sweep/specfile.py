@@ -69,8 +69,9 @@ def _value(source: str, key: str, name: str, raw: object) -> float:
 
 
 def _name(source: str, key: str) -> str:
+    prefix = next((p for p in _PREFIXES if key.startswith(p)), "")
     try:
-        return canonical_name(key.rsplit(".", 1)[-1] if key.startswith(_PREFIXES) else key)
+        return canonical_name(key[len(prefix) :])
     except ValueError as exc:
         raise _error(source, key, str(exc)) from None
 
