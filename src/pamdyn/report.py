@@ -429,18 +429,29 @@ def reproduction_blocks(
                 "Principal-resonance amplitudes (0.58, 0.56, 1.01, 0.58 mm) are reproduced "
                 "within 1 % by the paper's own multiple-scales forcing (the parametric "
                 "terms acting on the motion about the static position only) over the first "
-                "22 tau; Eq. (7) itself gives a case-4 amplitude 13 % higher under every "
-                "definition searched, because the parametric action on the offset "
-                "(eps*p1*eps*f1) nearly doubles its forcing.",
+                "22 tau (7 excitation periods). The best reading of Eq. (7) itself misses case "
+                "4 by 13 % and case 2 by 7 %: the parametric action on the offset "
+                "(eps*p1*eps*f1), which the paper's forcing drops, raises the forcing of "
+                "case 4 by 55 % but that of case 1 by only 32 %. The paper's own "
+                "multiple-scales variant reproduces these four amplitudes within 1.1 % "
+                "(column 'MMS paper'), so these columns come from its Eq. (14), not from a "
+                "numerical solution of Eq. (7).",
                 "At Omega = 2 the trivial state of cases 1-4 is unstable (Floquet): these "
                 "motions grow without bound, so Table 2's principal-resonance amplitudes "
                 "describe only an early transient. From the static position the free motion "
                 "starts almost exactly on the decaying Floquet direction, which is why the "
                 "growth shows only after hundreds of periods.",
                 "Case 3 (P0 = 70 kPa > Pm = 30 kPa) drives the gauge pressure down to "
-                "-40 kPa and is unstable at both resonances; no definition reproduces its "
-                "numbers (simple mean 11.13 mm, amplitudes 35.22 and 6.14 mm) better than "
-                "about 7-10 %.",
+                "-40 kPa, outside the model, and is unstable at both resonances. Its "
+                "amplitudes (35.22 and 6.14 mm) are missed by 7-10 % under the definitions "
+                "that fit the other cases, and its simple-resonance mean (11.13 mm, 18 % "
+                "below eps*f1 = 13.57 mm) by far more: the mean of a growing motion over a "
+                "short window depends on the window, so these numbers cannot be "
+                "reproduced under any one reasonable definition.",
+                "The simple-resonance columns do not come from the paper's multiple scales: "
+                "its variant (column 'MMS paper') is 19-34 % below them, while direct "
+                "integration and the corrected multiple scales agree with each other "
+                "within 2 %.",
             )
         ),
     ]

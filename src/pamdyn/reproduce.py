@@ -168,10 +168,9 @@ def _stability_map(results: tuple[paper.CaseResult, ...]) -> tuple[Any, str | No
     ]
     plot_case_markers(points, ax=ax)
     ax.set_title(
-        "Stability of the trivial state, Table 1 system (k = 12 N/mm, Pm = 30 kPa, mu = 0.02)\n"
-        "markers: Table 2 cases at Omega = 1 (s) and 2 (p); white = stable, red = unstable "
-        "for the case's own k, Pm, mu",
+        "Stability of the trivial state, Table 1 system (k = 12 N/mm, Pm = 30 kPa, mu = 0.02)",
         fontsize="small",
+        pad=14,
     )
     return fig, None
 
@@ -294,7 +293,12 @@ def run_reproduction(
                 filename=name,
                 data=png,
                 mime="image/png",
-                caption="Floquet stability map of the Table 1 system, Table 2 cases marked",
+                caption=(
+                    "Floquet stability map of the Table 1 system (colour: growth rate, 1/s). "
+                    "Markers: the Table 2 cases at Omega = 1 (s) and Omega = 2 (p), white if "
+                    "the case's own trivial state is stable, red if unstable (cases 2, 4, 5 "
+                    "differ from Table 1 in Pm, k or mu, so their colour is their own)"
+                ),
             )
         )
 
