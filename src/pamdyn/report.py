@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, TypeAlias
 
 if TYPE_CHECKING:  # pragma: no cover
-    from pamdyn.paper import CaseResult, DefinitionScore, Erratum, TransientDefinition
+    from pamdyn.paper import CaseResult, DefinitionScore, Erratum, Table1, TransientDefinition
 
 __all__ = [
     "Bullets",
@@ -316,6 +316,19 @@ def table2_table(results: Sequence[CaseResult]) -> Table:
     return Table(header=header, rows=tuple(rows))
 
 
+def _short_verdict(verdict: str) -> str:
+    """Return a verdict in a few words, for the terminal."""
+    if verdict.startswith("grows without bound"):
+        return "unstable: grows without bound"
+    if verdict.startswith("steady swing exceeds"):
+        return "steady swing > lmax" + verdict[verdict.find(" (") :].replace("max - min = ", "")
+    if verdict.startswith("pressure goes negative"):
+        return "P < 0 in each cycle"
+    if verdict.startswith("bounded periodic"):
+        return "bounded, within the model"
+    return verdict
+
+
 def terminal_table(results: Sequence[CaseResult]) -> str:
     """Return a plain-text Table 2 side by side for the terminal (mm and %)."""
     lines: list[str] = []
@@ -338,9 +351,14 @@ def terminal_table(results: Sequence[CaseResult]) -> str:
                 f"{_rel(r.transient_amplitude, r.reported_amplitude):>6} "
                 f"{_mm(r.mms_paper_amplitude, 3):>8} {_mm(r.mms_offset_amplitude, 3):>8} | "
                 f"{_mm(r.steady_amplitude, 1 if (r.steady_amplitude or 0) > 0.01 else 3):>10} | "
-                f"{'; '.join(r.verdicts)}"
+                f"{'; '.join(_short_verdict(v) for v in r.verdicts)}"
             )
         lines.append("")
+    lines.append(
+        "ours/numer.: Eq. (7) integrated under pamdyn's reading of how Table 2 was measured "
+        "(see report); MMS-pap/MMS-cor: multiple scales with the paper's and the corrected "
+        "forcing, same reading; steady amp: exact periodic steady state of Eq. (7) as printed."
+    )
     return "\n".join(lines)
 
 
@@ -373,6 +391,7 @@ def reproduction_blocks(
     unavailable: Sequence[str],
     files: Sequence[str],
     elapsed_s: float | None,
+    table1: Table1 | None = None,
 ) -> list[Block]:
     """Return the blocks of the reproduction report (see `pamdyn.reproduce`).
 
@@ -396,6 +415,8 @@ def reproduction_blocks(
         The files written (relative names).
     elapsed_s : float or None
         Wall time of the run in s (None: not known yet).
+    table1 : Table1, optional
+        Table 1 of the paper, printed as used.
 
     Returns
     -------
@@ -455,6 +476,17 @@ def reproduction_blocks(
             )
         ),
     ]
+    if table1 is not None:
+        blocks += [
+            Heading(text="Table 1 as used (package data)"),
+            Table(
+                header=("parameter", "printed", "SI value", "note"),
+                rows=tuple(
+                    (e.symbol, e.printed, f"{e.si:g} {e.si_unit}".strip(), e.note)
+                    for e in table1.entries
+                ),
+            ),
+        ]
     for res, rows in (("simple", simple), ("principal", principal)):
         omega = "1" if res == "simple" else "2"
         defn = definitions[res]

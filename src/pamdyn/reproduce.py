@@ -339,6 +339,7 @@ def run_reproduction(
         unavailable=missing,
         files=names,
         elapsed_s=elapsed,
+        table1=data.table1,
     )
     files.append(write_text(out / "report.md", report.render_markdown(blocks)))
     files.append(

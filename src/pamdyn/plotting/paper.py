@@ -127,7 +127,8 @@ def plot_case_markers(
     ----------
     points : sequence of (label, frequency Hz, P0 kPa, stable)
         One marker per case and resonance; filled white if the case's own
-        trivial state is stable, red if unstable, grey if unknown.
+        trivial state is stable, red if unstable, grey if unknown.  Cases at the
+        same point are drawn as concentric rings (first outermost) with one label.
     ax : matplotlib Axes, optional
         Axes to draw on; new ones if None.
     **style
@@ -142,25 +143,30 @@ def plot_case_markers(
         import matplotlib.pyplot as plt
 
         _, ax = plt.subplots()
+    groups: dict[tuple[float, float], list[tuple[str, bool | None]]] = {}
     for label, f_hz, p0_kpa, stable in points:
-        color = "white" if stable else ("red" if stable is False else "0.6")
-        ax.scatter(
-            [f_hz],
-            [p0_kpa],
-            s=46,
-            marker="o",
-            facecolor=color,
-            edgecolor="black",
-            zorder=5,
-            **style,
-        )
+        groups.setdefault((round(f_hz, 2), round(p0_kpa, 2)), []).append((label, stable))
+    for (f_hz, p0_kpa), members in groups.items():
+        # coinciding cases (e.g. 1 and 5, which differ only in mu) as concentric rings
+        for j, (_, stable) in enumerate(members):
+            color = "white" if stable else ("red" if stable is False else "0.6")
+            ax.scatter(
+                [f_hz],
+                [p0_kpa],
+                s=46 * (2.2 ** (len(members) - 1 - j)),
+                marker="o",
+                facecolor=color,
+                edgecolor="black",
+                zorder=5 + j,
+                **style,
+            )
         ax.annotate(
-            label,
+            ", ".join(label for label, _ in members),
             (f_hz, p0_kpa),
             textcoords="offset points",
-            xytext=(5, 4),
+            xytext=(6, 5),
             fontsize="x-small",
-            zorder=6,
+            zorder=9,
             bbox={"boxstyle": "round,pad=0.15", "fc": "white", "alpha": 0.7, "lw": 0},
         )
     return ax
