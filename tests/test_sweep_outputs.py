@@ -149,6 +149,38 @@ def test_mms_simple_resonance_amplitude_is_f2_over_2mu(tmp_path):
     np.testing.assert_allclose(ds["mms_amplitude"], D2 * 1.0 / K / (2 * 0.1 * 0.02), rtol=1e-12)
 
 
+@pytest.mark.parametrize("batch", [1, 2, 128])
+def test_transient_from_rest_is_the_damped_step_response(tmp_path, batch):
+    # P0 = 0 and a start at rest at x = 0: Eq. (7) is x'' + 2 z x' + x = x_s with
+    # z = eps mu, whose solution is x_s [1 - exp(-z t)(cos wd t + z/wd sin wd t)],
+    # wd = sqrt(1 - z^2).  Reference: that closed form sampled densely over each
+    # point's window [5, 10] excitation periods (period 2 pi / Omega in tau).
+    ratios = np.array([0.7, 0.7, 1.3, 2.0, 0.7])  # equal ratios share an integration
+    spec = SweepSpec(
+        design=PointList(
+            points={"frequency_ratio": ratios, "stiffness": [9e3, 14e3, 12e3, 12e3, 16e3]}
+        ),
+        fixed={"P0": 0.0, "mu": 0.5},
+        outputs=("transient", "static_offset"),
+        options={
+            "transient": {"periods": 10, "window_periods": 5, "initial": "rest", "batch": batch}
+        },
+    )
+    ds = run_sweep(spec, tmp_path / "step.nc")
+    z = 0.1 * 0.5
+    wd = np.sqrt(1 - z**2)
+    xs = ds["static_offset"].values
+    for i, W in enumerate(ratios):
+        tau = np.linspace(5 * 2 * np.pi / W, 10 * 2 * np.pi / W, 200_001)
+        x = xs[i] * (1 - np.exp(-z * tau) * (np.cos(wd * tau) + z / wd * np.sin(wd * tau)))
+        mean = np.trapezoid(x, tau) / (tau[-1] - tau[0])
+        amp = 0.5 * (x.max() - x.min())
+        # tolerances: integration rtol 1e-9; trapezoid mean at 64 samples/period
+        # (relative error ~ (2 pi / 64)^2 / 12 of the oscillating part); parabolic peaks
+        assert ds["transient_mean"].values[i] == pytest.approx(mean, rel=1e-5)
+        assert ds["transient_amplitude"].values[i] == pytest.approx(amp, rel=1e-4)
+
+
 def test_transient_at_rest_in_equilibrium_stays_there(tmp_path):
     # P0 = 0 and a start at rest at x = eps f1: the exact solution is constant
     spec = SweepSpec(

@@ -489,7 +489,10 @@ def _transient(
     initial: str,
     samples_per_period: int,
     rtol: float,
+    batch: int,
 ) -> dict[str, ArrayLike]:
+    import dataclasses
+
     from pamdyn.metrics import Window, measures
     from pamdyn.simulate import simulate
 
@@ -497,23 +500,38 @@ def _transient(
         raise ValueError(
             f"`window_periods` must be in (0, periods={periods!r}]; got {window_periods!r}."
         )
+    if int(batch) != batch or batch < 1:
+        raise ValueError(f"`batch` must be a whole number >= 1; got {batch!r}.")
     osc = model.oscillator
-    period = np.asarray(osc.period)  # in tau, per point
-    # each point is measured over its own periods [periods - window, periods], so the
-    # result does not depend on which other points share the chunk
-    r = simulate(
-        osc,
-        tau_end=float(periods * np.max(period)),
-        samples_per_period=samples_per_period,
-        initial=initial,  # type: ignore[arg-type]
-        rtol=rtol,
-    )
+    names = ("eps", "mu", "p1", "p2", "f1", "f2", "Omega", "omega0", "length")
+    fields = {k: np.broadcast_to(np.asarray(getattr(osc, k)), (model.n,)) for k in names}
     window = Window(start=periods - window_periods, stop=periods, unit="periods")
-    m = measures(r.x, r.tau, window=window, period=period)
+    out = {k: np.empty(model.n) for k in ("mean", "amplitude", "peak_to_peak")}
+    # Points with the same Omega share one time grid on which their window is a whole
+    # number of periods, so they are integrated together, `batch` at a time (bounded
+    # memory, samples x batch); points with different Omega are integrated separately,
+    # so no point's result depends on the other points of its chunk.
+    _, group = np.unique(fields["Omega"], return_inverse=True)
+    for g in range(int(group.max()) + 1 if model.n else 0):
+        members = np.flatnonzero(group == g)
+        for lo in range(0, members.size, int(batch)):
+            idx = members[lo : lo + int(batch)]
+            sub = dataclasses.replace(osc, **{k: v[idx].copy() for k, v in fields.items()})
+            r = simulate(
+                sub,
+                periods=periods,
+                samples_per_period=samples_per_period,
+                initial=initial,  # type: ignore[arg-type]
+                rtol=rtol,
+            )
+            m = measures(r.x, r.tau, window=window, period=np.asarray(sub.period))
+            out["mean"][idx] = m.mean
+            out["amplitude"][idx] = m.amplitude
+            out["peak_to_peak"][idx] = m.peak_to_peak
     return {
-        "transient_mean": m.mean,
-        "transient_amplitude": m.amplitude,
-        "transient_peak_to_peak": m.peak_to_peak,
+        "transient_mean": out["mean"],
+        "transient_amplitude": out["amplitude"],
+        "transient_peak_to_peak": out["peak_to_peak"],
     }
 
 
@@ -620,6 +638,7 @@ register_output(
             "initial": "equilibrium",
             "samples_per_period": 64,
             "rtol": 1e-9,
+            "batch": 128,
         },
     )
 )
