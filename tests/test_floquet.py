@@ -264,9 +264,11 @@ def test_liouville_determinant(eps, mu, p1, p2, Omega):
     expected = math.exp(-2 * eps * mu * 2 * math.pi / Omega)
     M = fq.monodromy(o)
     det = M[0, 0] * M[1, 1] - M[0, 1] * M[1, 0]
-    scale = max(1.0, float(np.abs(M).max()) ** 2)
-    assert abs(det - expected) <= 64 * np.finfo(float).eps * scale
+    # to rounding: every Magnus step has det 1 to a few ulps, so the bound grows with the
+    # number of steps (and with the size of the entries that cancel in the determinant)
     r = fq.floquet_analysis(o)
+    scale = max(1.0, float(np.abs(M).max()) ** 2)
+    assert abs(det - expected) <= 4 * np.finfo(float).eps * int(r.steps_per_period) * scale
     assert np.prod(r.multipliers) == pytest.approx(expected, rel=1e-12)
 
 

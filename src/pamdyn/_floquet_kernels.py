@@ -13,8 +13,10 @@ so every step matrix has determinant 1 to rounding.  They are the compiled twins
 of the numpy functions in `pamdyn.floquet` (same nodes, same formulas, same
 number of steps), which test them.
 
-Points arrive as flat arrays sorted so that points with the same number of steps
-are contiguous, and cut into chunks (``starts``) that never mix step counts.  In
+Points arrive as flat arrays with a permutation ``order`` (from `chunk_plan`)
+that makes points with the same number of steps contiguous, cut into chunks
+(``starts``) that never mix step counts; each chunk copies its points into local
+arrays.  In
 a chunk, all points share the step nodes in units of the period, so the cosine
 and sine tables are computed once per step for the whole chunk; the inner loop
 runs over the points of the chunk (structure of arrays) and vectorises.  Chunks
@@ -94,6 +96,7 @@ def half_period_products(
     b2: np.ndarray,
     Omega: np.ndarray,
     nsteps: np.ndarray,
+    order: np.ndarray,
     starts: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover - compiled
     r"""Return :math:`P = h_{11}h_{22}` and :math:`Q = h_{12}h_{21}` of the half-period map.
@@ -111,14 +114,22 @@ def half_period_products(
         lo = starts[ci]
         hi = starts[ci + 1]
         m = hi - lo
-        N = nsteps[lo]
+        N = nsteps[order[lo]]
+        lw0 = np.empty(m)
+        lb1 = np.empty(m)
+        lb2 = np.empty(m)
+        for k in range(m):
+            i = order[lo + k]
+            lw0[k] = w0[i]
+            lb1[k] = b1[i]
+            lb2[k] = b2[i]
         h11 = np.ones(m)
         h12 = np.zeros(m)
         h21 = np.zeros(m)
         h22 = np.ones(m)
         hs = np.empty(m)
         for k in range(m):
-            hs[k] = math.pi / (Omega[lo + k] * N)
+            hs[k] = math.pi / (Omega[order[lo + k]] * N)
         for j in range(N):
             t1 = math.pi * (j + _C1) / N
             t2 = math.pi * (j + 0.5) / N
@@ -130,10 +141,9 @@ def half_period_products(
             cb2 = math.cos(2.0 * t2)
             cb3 = math.cos(2.0 * t3)
             for k in range(m):
-                i = lo + k
-                w1 = w0[i] + b1[i] * ca1 - b2[i] * cb1
-                w2 = w0[i] + b1[i] * ca2 - b2[i] * cb2
-                w3 = w0[i] + b1[i] * ca3 - b2[i] * cb3
+                w1 = lw0[k] + lb1[k] * ca1 - lb2[k] * cb1
+                w2 = lw0[k] + lb1[k] * ca2 - lb2[k] * cb2
+                w3 = lw0[k] + lb1[k] * ca3 - lb2[k] * cb3
                 e11, e12, e21, e22 = _step(w1, w2, w3, hs[k])
                 x11 = e11 * h11[k] + e12 * h21[k]
                 x12 = e11 * h12[k] + e12 * h22[k]
@@ -144,8 +154,8 @@ def half_period_products(
                 h21[k] = x21
                 h22[k] = x22
         for k in range(m):
-            P[lo + k] = h11[k] * h22[k]
-            Q[lo + k] = h12[k] * h21[k]
+            P[order[lo + k]] = h11[k] * h22[k]
+            Q[order[lo + k]] = h12[k] * h21[k]
     return P, Q
 
 
@@ -156,6 +166,7 @@ def full_period_monodromy(
     b2: np.ndarray,
     Omega: np.ndarray,
     nsteps: np.ndarray,
+    order: np.ndarray,
     starts: np.ndarray,
 ) -> np.ndarray:  # pragma: no cover - compiled
     """Return the (n, 4) entries (m11, m12, m21, m22) of the monodromy over [0, T]."""
@@ -166,14 +177,22 @@ def full_period_monodromy(
         lo = starts[ci]
         hi = starts[ci + 1]
         m = hi - lo
-        N = nsteps[lo]
+        N = nsteps[order[lo]]
+        lw0 = np.empty(m)
+        lb1 = np.empty(m)
+        lb2 = np.empty(m)
+        for k in range(m):
+            i = order[lo + k]
+            lw0[k] = w0[i]
+            lb1[k] = b1[i]
+            lb2[k] = b2[i]
         h11 = np.ones(m)
         h12 = np.zeros(m)
         h21 = np.zeros(m)
         h22 = np.ones(m)
         hs = np.empty(m)
         for k in range(m):
-            hs[k] = 2.0 * math.pi / (Omega[lo + k] * N)
+            hs[k] = 2.0 * math.pi / (Omega[order[lo + k]] * N)
         for j in range(N):
             t1 = 2.0 * math.pi * (j + _C1) / N
             t2 = 2.0 * math.pi * (j + 0.5) / N
@@ -185,10 +204,9 @@ def full_period_monodromy(
             cb2 = math.cos(2.0 * t2)
             cb3 = math.cos(2.0 * t3)
             for k in range(m):
-                i = lo + k
-                w1 = w0[i] + b1[i] * sa1 + b2[i] * cb1
-                w2 = w0[i] + b1[i] * sa2 + b2[i] * cb2
-                w3 = w0[i] + b1[i] * sa3 + b2[i] * cb3
+                w1 = lw0[k] + lb1[k] * sa1 + lb2[k] * cb1
+                w2 = lw0[k] + lb1[k] * sa2 + lb2[k] * cb2
+                w3 = lw0[k] + lb1[k] * sa3 + lb2[k] * cb3
                 e11, e12, e21, e22 = _step(w1, w2, w3, hs[k])
                 x11 = e11 * h11[k] + e12 * h21[k]
                 x12 = e11 * h12[k] + e12 * h22[k]
@@ -199,10 +217,10 @@ def full_period_monodromy(
                 h21[k] = x21
                 h22[k] = x22
         for k in range(m):
-            out[lo + k, 0] = h11[k]
-            out[lo + k, 1] = h12[k]
-            out[lo + k, 2] = h21[k]
-            out[lo + k, 3] = h22[k]
+            out[order[lo + k], 0] = h11[k]
+            out[order[lo + k], 1] = h12[k]
+            out[order[lo + k], 2] = h21[k]
+            out[order[lo + k], 3] = h22[k]
     return out
 
 
@@ -251,3 +269,82 @@ def multipliers_from_products(
             exps[i, 1] = complex(-c[i], -theta / T[i])
         log_max[i] = lb - c[i] * T[i]
     return rho, log_max, exps, sign
+
+
+@nb.njit(parallel=True, cache=True, error_model="numpy")
+def steps_per_period(
+    w0: np.ndarray,
+    b1: np.ndarray,
+    b2: np.ndarray,
+    Omega: np.ndarray,
+    kappa: float,
+    omega_weight: float,
+    modulation_ref: float,
+    max_phase_sq: float,
+    growth_nodes: int,
+    growth_cap: float,
+) -> np.ndarray:  # pragma: no cover - compiled
+    """Return steps per period (even, on the ladder): twin of `floquet.steps_per_period`."""
+    n = w0.size
+    out = np.empty(n, dtype=np.int64)
+    for i in nb.prange(n):
+        a0 = abs(w0[i])
+        beta = abs(b1[i]) + abs(b2[i])
+        w = a0 + beta
+        W = Omega[i]
+        relative = beta / max(a0, 1.0)
+        gain = (modulation_ref / max(relative, 1e-300)) ** (1.0 / 3.0)
+        gain = min(max(gain, 1.0), 2.0)
+        h = kappa * gain / (math.sqrt(w) + omega_weight * W)
+        h = min(h, math.sqrt(max_phase_sq) / math.sqrt(max(w, 1e-300)))
+        if w0[i] - beta < 0.0:
+            G = 0.0
+            for k in range(growth_nodes):
+                t = (k + 0.5) * (math.pi / growth_nodes)
+                ws = w0[i] + b1[i] * math.cos(t) - b2[i] * math.cos(2.0 * t)
+                G += math.sqrt(max(-ws, 0.0))
+            G = G / growth_nodes * (math.pi / W)
+            h *= math.exp(-min(G, growth_cap) / 6.0)
+        half = max(math.ceil(math.pi / (W * h)), 2.0)
+        m = np.int64(half)
+        shift = 0
+        while (m >> (shift + 5)) > 0:
+            shift += 1
+        unit = np.int64(1) << shift
+        out[i] = 2 * (-(-m // unit) * unit)
+    return out
+
+
+@nb.njit(cache=True)
+def chunk_plan(steps: np.ndarray, chunk: int) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+    """Sort points by step count (counting sort) and cut chunks that never mix counts."""
+    n = steps.size
+    top = 0
+    for i in range(n):
+        top = max(top, steps[i])
+    counts = np.zeros(top + 2, dtype=np.int64)
+    for i in range(n):
+        counts[steps[i] + 1] += 1
+    for v in range(1, top + 2):
+        counts[v] += counts[v - 1]
+    order = np.empty(n, dtype=np.int64)
+    fill = counts[:-1].copy()
+    for i in range(n):
+        s = steps[i]
+        order[fill[s]] = i
+        fill[s] += 1
+    nchunks = 0
+    for v in range(top + 1):
+        size = counts[v + 1] - counts[v]
+        nchunks += (size + chunk - 1) // chunk
+    starts = np.empty(nchunks + 1, dtype=np.int64)
+    j = 0
+    for v in range(top + 1):
+        lo = counts[v]
+        hi = counts[v + 1]
+        while lo < hi:
+            starts[j] = lo
+            j += 1
+            lo += chunk
+    starts[nchunks] = n
+    return order, starts

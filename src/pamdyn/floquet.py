@@ -41,7 +41,6 @@ References
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass
 from typing import Any, Literal, TypeAlias
@@ -75,10 +74,12 @@ _METHODS = ("auto", "numba", "numpy", "solve_ivp")
 
 _FloatArray: TypeAlias = NDArray[np.float64]
 
-#: Step size constant of the rule h = KAPPA / (sqrt(max|w|) + 2 Omega) (see
-#: `steps_per_period`); calibrated so that the trace error stays below 1e-10 of
+#: Step size constant of the rule h = KAPPA g / (sqrt(max|w|) + 0.9 Omega) (see
+#: `steps_per_period`); calibrated so that the trace error stays below ~4e-10 of
 #: max(1, |tr M|) on Eq. (7) and Mathieu test sets (docs/theory/floquet.md).
-_KAPPA = 0.18
+_KAPPA = 0.15
+#: Weight of the excitation frequency in the step rule (see `steps_per_period`).
+_OMEGA_WEIGHT = 0.9
 #: Modulation depth (|beta1| + |beta2|)/max(|alpha|, 1) at which the step gain is 1.
 _MODULATION_REF = 0.35
 #: Quadrature nodes of the growth exponent G (only where w < 0 somewhere).
@@ -103,6 +104,23 @@ _SC = tuple(1.0 / math.factorial(2 * k + 1) for k in range(9))
 
 
 # ----------------------------------------------------------------------------- steps
+def _steps(
+    w0: _FloatArray, b1: _FloatArray, b2: _FloatArray, W: _FloatArray, method: str
+) -> NDArray[np.int64]:
+    """`steps_per_period`, compiled for the numba backend (same rule, same ladder)."""
+    if method != "numba":
+        return steps_per_period(w0, b1, b2, W)
+    from pamdyn import _floquet_kernels
+
+    kern: Any = _floquet_kernels
+    return np.asarray(
+        kern.steps_per_period(
+            w0, b1, b2, W, _KAPPA, _OMEGA_WEIGHT, _MODULATION_REF, _MAX_PHASE_SQ,
+            _GROWTH_NODES, _GROWTH_CAP,
+        )
+    )  # fmt: skip
+
+
 def _quantise(n: NDArray[np.int64]) -> NDArray[np.int64]:
     """Round step counts up to a ladder with 16 values per octave (<= 6.25 % extra).
 
@@ -119,13 +137,15 @@ def steps_per_period(
 ) -> NDArray[np.int64]:
     r"""Return the number of Magnus steps per period used for Hill's equation.
 
-    The step is :math:`h = \kappa g/(\sqrt{w_{max}} + 2\Omega)` with
-    :math:`w_{max} = |\alpha| + |\beta_1| + |\beta_2|`, :math:`\kappa = 0.18` and a
+    The step is :math:`h = \kappa g/(\sqrt{w_{max}} + 0.9\,\Omega)` with
+    :math:`w_{max} = |\alpha| + |\beta_1| + |\beta_2|`, :math:`\kappa = 0.15` and a
     gain :math:`g = \min(2, \max(1, (0.35/r)^{1/3}))` for the modulation depth
     :math:`r = (|\beta_1| + |\beta_2|)/\max(|\alpha|, 1)` (the Magnus error
-    vanishes with the modulation, at least like :math:`r^2`).  The step resolves
-    both the fastest free oscillation and the excitation at :math:`2\Omega`, and
-    because it does not grow with the period, the number of
+    vanishes with the modulation, at least like :math:`r^2`), further reduced by
+    :math:`e^{-G/6}` where :math:`w < 0` during part of the period (G: growth
+    exponent over half a period, capped at 30), and capped so that
+    :math:`h^2 w_{max} \le 0.2`.  The step resolves both the fastest free
+    oscillation and the excitation, and because it does not grow with the period, the number of
     steps grows like :math:`1/\Omega` -- the long periods of the high-order tongues
     at small :math:`\Omega` get proportionally more steps.  The count is rounded
     up to an even number on a ladder of 16 values per octave.
@@ -150,7 +170,7 @@ def steps_per_period(
     # weak modulation: larger steps (the Magnus error vanishes with the modulation)
     relative = beta / np.maximum(a0, 1.0)
     gain = np.clip((_MODULATION_REF / np.maximum(relative, 1e-300)) ** (1.0 / 3.0), 1.0, 2.0)
-    h = _KAPPA * gain / (np.sqrt(w) + 2.0 * W)
+    h = _KAPPA * gain / (np.sqrt(w) + _OMEGA_WEIGHT * W)
     h = np.minimum(h, math.sqrt(_MAX_PHASE_SQ) / np.sqrt(np.maximum(w, 1e-300)))
     # Where w < 0 during part of the period the solutions grow like exp(G) inside it,
     # G = int sqrt(max(0, -w)) ds over half a period, and the trace (which stays O(1)
@@ -242,19 +262,6 @@ def _resolve_method(method: str) -> str:
     return "numba"
 
 
-def _groups(nsteps: NDArray[np.int64]) -> tuple[NDArray[np.intp], NDArray[np.int64]]:
-    """Return the sorting order and chunk starts (chunks never mix step counts)."""
-    order = np.argsort(nsteps, kind="stable")
-    sorted_n = nsteps[order]
-    bounds = np.flatnonzero(np.diff(sorted_n)) + 1
-    edges = np.concatenate(([0], bounds, [sorted_n.size]))
-    starts: list[int] = []
-    for lo, hi in itertools.pairwise(edges):
-        starts.extend(range(int(lo), int(hi), _CHUNK))
-    starts.append(int(sorted_n.size))
-    return order, np.asarray(starts, dtype=np.int64)
-
-
 def _undamped(
     w0: _FloatArray,
     b1: _FloatArray,
@@ -272,15 +279,12 @@ def _undamped(
         from pamdyn import _floquet_kernels
 
         kern: Any = _floquet_kernels
-        order, starts = _groups(steps)
-        args = tuple(np.ascontiguousarray(a[order]) for a in (w0, b1, b2, Omega))
-        sn = np.ascontiguousarray(steps[order])
-        inverse = np.empty_like(order)
-        inverse[order] = np.arange(n)
+        order, starts = kern.chunk_plan(np.ascontiguousarray(steps), _CHUNK)
+        args = (w0, b1, b2, Omega, np.ascontiguousarray(steps), order, starts)
         if half:
-            P, Q = kern.half_period_products(*args, sn, starts)
-            return np.asarray(P)[inverse], np.asarray(Q)[inverse]
-        out = np.asarray(kern.full_period_monodromy(*args, sn, starts))[inverse]
+            P, Q = kern.half_period_products(*args)
+            return np.asarray(P), np.asarray(Q)
+        out = np.asarray(kern.full_period_monodromy(*args))
         return out[:, 0], out[:, 1], out[:, 2], out[:, 3]
     results = [np.empty(n) for _ in range(2 if half else 4)]
     for N in np.unique(steps):
@@ -400,7 +404,7 @@ def hill_monodromy(
     if how == "solve_ivp":
         return _solve_ivp_monodromy(alpha, b1, b2, W, c).reshape((*shape, 2, 2))
     w0 = alpha - c * c  # x = exp(-c tau) y: y'' + (alpha - c^2 + ...) y = 0
-    nsteps = steps_per_period(w0, b1, b2, W)
+    nsteps = _steps(w0, b1, b2, W, how)
     y11, y12, y21, y22 = _undamped(w0, b1, b2, W, nsteps, half=False, method=how)
     # (x, x') = exp(-c tau) S (y, y'), S = [[1, 0], [-c, 1]]:  M = exp(-cT) S M_y S^-1
     g = np.exp(-2.0 * math.pi * c / W)
@@ -435,7 +439,7 @@ def _discriminant(
     how = _resolve_method(method)
     T = 2.0 * math.pi / W
     w0 = alpha - c * c
-    nsteps = steps_per_period(w0, b1, b2, W)
+    nsteps = _steps(w0, b1, b2, W, how)
     if how == "solve_ivp":
         M = _solve_ivp_monodromy(alpha, b1, b2, W, c)
         tr_y = (M[:, 0, 0] + M[:, 1, 1]) * np.exp(c * T)
