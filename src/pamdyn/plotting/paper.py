@@ -146,7 +146,7 @@ def plot_case_markers(
     groups: dict[tuple[float, float], list[tuple[str, bool | None]]] = {}
     for label, f_hz, p0_kpa, stable in points:
         groups.setdefault((round(f_hz, 2), round(p0_kpa, 2)), []).append((label, stable))
-    for (f_hz, p0_kpa), members in groups.items():
+    for k, ((f_hz, p0_kpa), members) in enumerate(sorted(groups.items())):
         # coinciding cases (e.g. 1 and 5, which differ only in mu) as concentric rings
         for j, (_, stable) in enumerate(members):
             color = "white" if stable else ("red" if stable is False else "0.6")
