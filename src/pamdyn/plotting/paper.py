@@ -164,7 +164,7 @@ def plot_case_markers(
             ", ".join(label for label, _ in members),
             (f_hz, p0_kpa),
             textcoords="offset points",
-            xytext=(6, 5),
+            xytext=(6, 5 if k % 2 == 0 else -13),
             fontsize="x-small",
             zorder=9,
             bbox={"boxstyle": "round,pad=0.15", "fc": "white", "alpha": 0.7, "lw": 0},
