@@ -203,3 +203,30 @@ def test_resume_of_a_finished_sweep_whose_parts_were_removed_is_refused(tmp_path
     shutil.rmtree(SweepStore(tmp_path / "a.nc").parts)
     with pytest.raises(FileExistsError, match="nothing to resume"):
         run_sweep(_spec(), tmp_path / "a.nc", resume=True)
+
+
+def test_an_interruption_is_logged_and_the_finished_chunks_are_kept(tmp_path):
+    spec = SweepSpec(design=Grid(axes={"stiffness": [8e3, 10e3, 12e3, 14e3]}), chunk_size=1)
+
+    def stop_after_two(done, total):
+        if done == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(spec, tmp_path / "a.nc", progress=stop_after_two)
+    store = SweepStore(tmp_path / "a.nc")
+    assert store.done_chunks() == {0, 1}
+    assert store.events()[-1]["event"] == "stopped"
+    ds = run_sweep(spec, tmp_path / "a.nc", resume=True)
+    assert ds.sizes["stiffness"] == 4
+    assert [e["chunk"] for e in store.events() if e["event"] == "written"] == [0, 1, 2, 3]
+
+
+def test_long_point_lists_are_not_copied_into_the_attributes(tmp_path):
+    from pamdyn.sweep import PointList
+
+    k = np.linspace(8e3, 16e3, 1001)
+    ds = run_sweep(SweepSpec(design=PointList(points={"stiffness": k})), tmp_path / "a.nc")
+    assert json.loads(ds.attrs["spec"])["points"]["n"] == 1001
+    np.testing.assert_array_equal(ds["stiffness"].values, k)  # the values are coordinates
+    assert SweepStore(tmp_path / "a.nc").spec().n_points == 1001  # and in the manifest

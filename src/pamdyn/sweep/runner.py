@@ -150,6 +150,9 @@ def run_sweep(
                 points_done += b - a
                 if progress is not None:
                     progress(points_done, spec.n_points)
+    except BaseException as exc:  # interrupted or an executor failure: say so, keep chunks
+        store.log("stopped", reason=f"{type(exc).__name__}: {exc}", done=points_done)
+        raise
     finally:
         if owned:
             ex.close()

@@ -153,6 +153,18 @@ def _version() -> str:
         return "unknown"
 
 
+def _described(spec: SweepSpec) -> dict[str, Any]:
+    """Return `spec.to_dict()`, with a long point list replaced by a pointer to the coordinates."""
+    out = spec.to_dict()
+    if "points" in out and spec.n_points > 1000:
+        out["points"] = {
+            "n": spec.n_points,
+            "names": list(out["points"]),
+            "values": "stored as the coordinates along `point` (and in the manifest)",
+        }
+    return out
+
+
 @dataclass(frozen=True, slots=True)
 class SweepStore:
     """The on-disk state of one sweep (see the module docstring for the layout).
@@ -448,7 +460,7 @@ class SweepStore:
                 "output_options": json.dumps(
                     {o: get_output(o).options(spec.options.get(o)) for o in spec.outputs}
                 ),
-                "spec": json.dumps(spec.to_dict()),
+                "spec": json.dumps(_described(spec)),
                 "spec_fingerprint": spec.fingerprint(),
                 "n_points": spec.n_points,
                 "n_failed": n_failed,
