@@ -534,8 +534,12 @@ def reproduction_blocks(
         Paragraph(
             text=(
                 "Time response and phase portrait of cases 1 and 2, numerical (Eq. 7 as "
-                "printed, from the static position) against the multiple-scales "
-                "reconstructions, titled after the paper's figures."
+                "printed, damping 2*eps*mu, from the static position) against the "
+                "multiple-scales reconstructions, titled after the paper's figures. The grey "
+                "band is the stretch over which Table 2 was measured (9 tau at Omega = 1, "
+                "22 tau at Omega = 2); at Omega = 1 the Table 2 reading uses damping 2*mu*x' "
+                "instead, so within the band the curves here grow a little faster than the "
+                "motion that reproduces the table."
             )
         ),
         *figures,

@@ -129,7 +129,10 @@ def _figure_panels(
             f"k = {case.stiffness / 1e3:g} kN/m, P0 = {case.P0 / 1e3:g} kPa, "
             f"Pm = {case.Pm / 1e3:g} kPa (case {case.number})"
         )
-        panels.append(FigurePanel(label=label, numerical=num, mms=tuple(mms), note=note))
+        window_s = paper.paper_definition(resonance).window_end / float(osc.omega0)
+        panels.append(
+            FigurePanel(label=label, numerical=num, mms=tuple(mms), note=note, window_s=window_s)
+        )
     return panels, missing
 
 

@@ -40,12 +40,15 @@ class FigurePanel:
         label; may be empty (MMS not available).
     note : str, optional
         Text written in the time-response panel (e.g. why MMS is missing).
+    window_s : float, optional
+        End in s of the stretch that Table 2 measured; shaded if given.
     """
 
     label: str
     numerical: Any
     mms: tuple[tuple[str, Any], ...] = ()
     note: str = ""
+    window_s: float | None = None
 
 
 def _first(arr: Any) -> np.ndarray:
@@ -94,6 +97,14 @@ def plot_paper_figure(
         for (label, resp), style in zip(panel.mms, styles, strict=False):
             ax_t.plot(_first(resp.t), _first(resp.x) * 1e3, label=label, **style)
             ax_p.plot(_first(resp.x) * 1e3, _first(resp.v) * 1e3, label=label, **style)
+        if panel.window_s is not None:
+            ax_t.axvspan(
+                0.0,
+                panel.window_s,
+                color="0.85",
+                zorder=0,
+                label=f"stretch measured in Table 2 ({panel.window_s:.2f} s)",
+            )
         if panel.note:
             ax_t.text(
                 0.01,
