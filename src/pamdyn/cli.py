@@ -21,7 +21,7 @@ import traceback
 import warnings
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, NoReturn, TypeVar
+from typing import TYPE_CHECKING, Annotated, Any, NoReturn
 
 import numpy as np
 import typer
@@ -32,8 +32,6 @@ if TYPE_CHECKING:  # pragma: no cover
     from pamdyn.config import Case
 
 __all__ = ["app", "main"]
-
-T = TypeVar("T")
 
 app = typer.Typer(
     name="pamdyn",
@@ -93,7 +91,13 @@ JsonOpt = Annotated[
     bool, typer.Option("--json", help="Print one machine-readable JSON document to stdout.")
 ]
 QuietOpt = Annotated[
-    bool, typer.Option("--quiet", "-q", help="No progress bars, no summary (errors still go).")
+    bool,
+    typer.Option(
+        "--quiet",
+        "-q",
+        help="No progress bar, summary or warnings on the terminal (the JSON file keeps the "
+        "warnings); errors are still printed.",
+    ),
 ]
 DebugOpt = Annotated[
     bool, typer.Option("--debug", help="Show the full traceback when something fails.")
@@ -162,7 +166,7 @@ def _handled(debug: bool) -> Iterator[None]:
     except ValueError as exc:
         _fail(2, f"invalid input: {exc}", debug)
     except KeyboardInterrupt:
-        _fail(130, "interrupted; no partial output files were left behind", debug)
+        _fail(130, "interrupted (files are written atomically: none is left half-written)", debug)
     except FileNotFoundError as exc:
         _fail(2, f"no such file or directory: {exc.filename or exc}", debug)
     except OSError as exc:
@@ -201,17 +205,21 @@ def _progress(description: str, quiet: bool) -> Iterator[Callable[[float, float]
         return
     from rich.progress import (
         BarColumn,
+        MofNCompleteColumn,
         Progress,
         SpinnerColumn,
         TextColumn,
         TimeElapsedColumn,
+        TimeRemainingColumn,
     )
 
     with Progress(
         SpinnerColumn(),
         TextColumn("{task.description}"),
         BarColumn(),
+        MofNCompleteColumn(),
         TimeElapsedColumn(),
+        TimeRemainingColumn(),
         console=_stderr(),
         transient=True,
     ) as bar:
@@ -224,8 +232,8 @@ def _progress(description: str, quiet: bool) -> Iterator[Callable[[float, float]
 
 
 def _record_warnings() -> contextlib.AbstractContextManager[list[warnings.WarningMessage]]:
-    cm = warnings.catch_warnings(record=True)
-    return cm
+    """Record the analysis's warnings, to print them as one line each (and keep them in JSON)."""
+    return warnings.catch_warnings(record=True)
 
 
 def _report_warnings(messages: list[str], quiet: bool, kind: str = "warning") -> None:
