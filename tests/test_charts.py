@@ -321,3 +321,16 @@ def test_plot_safe_operating_map_smoke():
     plt.close(ax.figure)
     ax = plot_stability_chart(m)
     plt.close(ax.figure)
+
+
+def test_plot_default_table1_chart_in_one_call():
+    import matplotlib.pyplot as plt
+
+    from pamdyn.plotting.stability import plot_stability_chart
+
+    ax = plot_stability_chart()
+    labels = ax.get_legend_handles_labels()[1]
+    assert any("MMS order 1, principal" in s for s in labels)
+    assert any("MMS order 2" in s for s in labels)
+    assert any(t.get_text() == "n=1" for t in ax.texts)
+    plt.close(ax.figure)

@@ -89,7 +89,7 @@ _GROWTH_CAP = 30.0
 #: Largest |h^2 w| the truncated exponential series is exact for (see kernels).
 _MAX_PHASE_SQ = 0.2
 #: Points per structure-of-arrays chunk in the compiled kernels.
-_CHUNK = 128
+_CHUNK = 256
 
 _S15 = math.sqrt(15.0)
 _NODES = (0.5 - _S15 / 10.0, 0.5, 0.5 + _S15 / 10.0)

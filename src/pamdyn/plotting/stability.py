@@ -57,7 +57,7 @@ def _draw_curve(
 
 
 def plot_stability_chart(
-    chart: StabilityChart | SafeOperatingMap,
+    chart: StabilityChart | SafeOperatingMap | None = None,
     *,
     ax: Axes | None = None,
     mms: bool = True,
@@ -71,8 +71,10 @@ def plot_stability_chart(
 
     Parameters
     ----------
-    chart : StabilityChart or SafeOperatingMap
-        From `pamdyn.charts.stability_chart` (or its safe operating map).
+    chart : StabilityChart or SafeOperatingMap, optional
+        From `pamdyn.charts.stability_chart` (or its safe operating map).  If None,
+        the default Table 1 chart (frequency 0.5-14 Hz x P0 0-70 kPa, 400 x 400,
+        first- and second-order MMS curves) is computed: the whole figure in one call.
     ax : matplotlib Axes, optional
         Axes to draw on; new ones if None.
     mms : bool, optional
@@ -97,8 +99,10 @@ def plot_stability_chart(
     matplotlib.axes.Axes
         The axes.
     """
-    from pamdyn.charts import SafeOperatingMap
+    from pamdyn.charts import SafeOperatingMap, stability_chart
 
+    if chart is None:
+        chart = stability_chart(mms_orders=(1, 2))
     chart_ = chart.chart if isinstance(chart, SafeOperatingMap) else chart
     ax = _axes(ax)
     x, xlabel = chart_.display("x")
