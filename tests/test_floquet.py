@@ -359,3 +359,48 @@ def test_mms_principal_transition_curves_approach_exact_boundaries_as_P0_to_0():
     assert slope > 1.8
     width = hi - lo
     assert errors[-1] < 1e-2 * width
+
+
+def _exact_simple_bounds(system, P0):
+    """Exact Omega bounds of the n = 2 tongue near Omega = 1: tr M - 2 = 0 (scan + brentq)."""
+
+    def trace_minus_2(W):
+        p = system.tuned_pressure(mean=30e3, amplitude=P0, frequency_ratio=W)
+        return fq.floquet_analysis(NondimensionalOscillator.from_system(system, p)).trace - 2
+
+    Ws = np.linspace(0.97, 1.01, 8001)
+    g = trace_minus_2(Ws)
+    idx = np.flatnonzero(np.diff(np.sign(g)) != 0)
+    lo = brentq(lambda W: float(trace_minus_2(W)), Ws[idx[0]], Ws[idx[0] + 1], xtol=1e-15)
+    hi = brentq(lambda W: float(trace_minus_2(W)), Ws[idx[-1]], Ws[idx[-1] + 1], xtol=1e-15)
+    return lo, hi
+
+
+@pytest.mark.filterwarnings("ignore::pamdyn.ModelValidityWarning")
+def test_mms_second_order_simple_curves_approach_exact_boundaries_as_P0_to_0():
+    # Near Omega = 1 the tongue width is O(P0^2) (eps p2 and eps^2 p1^2 alike): the
+    # second-order curves converge (relative error -> 0); first order misses the p1^2 term.
+    from pamdyn.mms import transition_frequencies
+
+    system = PAMSystem.from_paper(mu=0.0)
+    P0s = np.array([16e3, 8e3, 4e3])
+    rel1, rel2, err2 = [], [], []
+    for P0 in P0s:
+        lo, hi = _exact_simple_bounds(system, P0)
+        p = system.tuned_pressure(mean=30e3, amplitude=P0, frequency_ratio=1.0)
+        o = NondimensionalOscillator.from_system(system, p)
+        e1 = max(
+            abs(float(b) - x)
+            for b, x in zip(transition_frequencies(o, "simple", 1), (lo, hi), strict=True)
+        )
+        e2 = max(
+            abs(float(b) - x)
+            for b, x in zip(transition_frequencies(o, "simple", 2), (lo, hi), strict=True)
+        )
+        rel1.append(e1 / (hi - lo))
+        rel2.append(e2 / (hi - lo))
+        err2.append(e2)
+    slope = np.polyfit(np.log(P0s), np.log(err2), 1)[0]
+    assert slope > 3.5  # vs a width slope of 2
+    assert rel2[-1] < 1e-4
+    assert min(rel1) > 0.2  # first order does not converge here (errata M12 / F2)
