@@ -685,3 +685,45 @@ def test_case_init_writes_a_loadable_template_and_refuses_to_overwrite(tmp_path)
     again = run("case", "init", path)
     assert again.exit_code == 2
     assert "--force" in again.stderr
+
+
+# ------------------------------------------------------------------- reproduce
+def test_reproduce_wires_the_runner(tmp_path, monkeypatch):
+    # the CLI's part: call pamdyn.reproduce.run_reproduction with --out and a progress
+    # callback, report its files and table (the study itself is tested in test_reproduce)
+    import pamdyn.reproduce as rep
+
+    calls = []
+
+    def fake(out_dir, *, progress=None):
+        calls.append(Path(out_dir))
+        progress("Table 2", 0.5)
+        (Path(out_dir) / "table2.csv").write_text("case\n1\n")
+        return rep.ReproductionResult(
+            out_dir=Path(out_dir),
+            files=(Path(out_dir) / "table2.csv",),
+            results=(),
+            table="case | mean\n   1 | 13.37",
+            unavailable=("nothing",),
+            elapsed_s=1.5,
+        )
+
+    monkeypatch.setattr(rep, "run_reproduction", fake)
+    result = run("reproduce", "--out", tmp_path, "--json")
+    assert result.exit_code == 0, result.output
+    assert calls == [tmp_path]
+    doc = json.loads(result.stdout)
+    assert doc["files"] == [str(tmp_path / "table2.csv")]
+    assert doc["elapsed"] == {"value": 1.5, "unit": "s"}
+    text = run("reproduce", "--out", tmp_path)
+    assert "13.37" in text.stdout
+    assert "not available: nothing" in text.stdout
+
+
+@pytest.mark.slow
+def test_reproduce_end_to_end(tmp_path):
+    result = run("reproduce", "--out", tmp_path, "--quiet")
+    assert result.exit_code == 0, result.output
+    table = (tmp_path / "table2.csv").read_text()
+    assert "13.37" in table  # Table 2, case 1, simple resonance, mean (paper column)
+    assert (tmp_path / "report.html").read_text().lstrip().lower().startswith("<!doctype html")

@@ -198,10 +198,10 @@ def _out_dir(path: Path) -> Path:
 
 
 @contextlib.contextmanager
-def _progress(description: str, quiet: bool) -> Iterator[Callable[[float, float], None]]:
-    """Show a transient rich progress bar on stderr; yield ``update(done, total)``."""
+def _progress(description: str, quiet: bool) -> Iterator[Callable[..., None]]:
+    """Show a transient rich progress bar on stderr; yield ``update(done, total, text=None)``."""
     if quiet:
-        yield lambda done, total: None
+        yield lambda done, total, text=None: None
         return
     from rich.progress import (
         BarColumn,
@@ -225,8 +225,8 @@ def _progress(description: str, quiet: bool) -> Iterator[Callable[[float, float]
     ) as bar:
         task = bar.add_task(description, total=None)
 
-        def update(done: float, total: float) -> None:
-            bar.update(task, completed=done, total=total)
+        def update(done: float, total: float, text: str | None = None) -> None:
+            bar.update(task, completed=done, total=total, description=text or description)
 
         yield update
 
@@ -459,7 +459,7 @@ def case_init(
 def simulate(
     case_file: CaseFile = None,
     set_: SetOpt = None,
-    out: OutOpt = Path("pamdyn-out"),
+    out: OutOpt = Path("pamdyn-output"),
     fmt: FormatOpt = None,
     no_plot: NoPlotOpt = False,
     json_: JsonOpt = False,
@@ -666,7 +666,7 @@ def _print_time_summary(summary: dict[str, Any], files: list[Path]) -> None:
 def steady(
     case_file: CaseFile = None,
     set_: SetOpt = None,
-    out: OutOpt = Path("pamdyn-out"),
+    out: OutOpt = Path("pamdyn-output"),
     fmt: FormatOpt = None,
     no_plot: NoPlotOpt = False,
     json_: JsonOpt = False,
@@ -829,7 +829,7 @@ def _steady_figure(
 def response(
     case_file: CaseFile = None,
     set_: SetOpt = None,
-    out: OutOpt = Path("pamdyn-out"),
+    out: OutOpt = Path("pamdyn-output"),
     fmt: FormatOpt = None,
     no_plot: NoPlotOpt = False,
     json_: JsonOpt = False,
@@ -1019,7 +1019,7 @@ def _print_response_summary(summary: dict[str, Any], files: list[Path]) -> None:
 def stability(
     case_file: CaseFile = None,
     set_: SetOpt = None,
-    out: OutOpt = Path("pamdyn-out"),
+    out: OutOpt = Path("pamdyn-output"),
     fmt: FormatOpt = None,
     no_plot: NoPlotOpt = False,
     json_: JsonOpt = False,
@@ -1175,7 +1175,7 @@ def sweep(
             show_default=False,
         ),
     ] = None,
-    out: OutOpt = Path("pamdyn-out"),
+    out: OutOpt = Path("pamdyn-output"),
     executor: Annotated[
         str,
         typer.Option(
@@ -1341,7 +1341,7 @@ def fit(
         typer.Option("--case", help="Case file whose muscle.lmax is the default --lmax."),
     ] = None,
     set_: SetOpt = None,
-    out: OutOpt = Path("pamdyn-out"),
+    out: OutOpt = Path("pamdyn-output"),
     fmt: FormatOpt = None,
     no_plot: NoPlotOpt = False,
     json_: JsonOpt = False,
@@ -1430,6 +1430,61 @@ def _fit_figure(result: Any, stem: Path, formats: tuple[str, ...]) -> list[Path]
         return [io.write_figure(stem.with_suffix(f".{f}"), fig, dpi=150) for f in formats]
     finally:
         plt.close(fig)
+
+
+@app.command(
+    short_help="Reproduce Table 2 and Figs. 3-4 of the paper, with a report.",
+    epilog=_examples(
+        "pamdyn reproduce                      # writes ./pamdyn-output/",
+        "pamdyn reproduce --out paper --json",
+    ),
+)
+def reproduce(
+    out: OutOpt = Path("pamdyn-output"),
+    json_: JsonOpt = False,
+    quiet: QuietOpt = False,
+    debug: DebugOpt = False,
+) -> None:
+    """Reproduce Table 2 and Figs. 3-4 of Kalita & Dwivedy side by side with pamdyn's answers.
+
+    Runs the study of pamdyn.paper through pamdyn.reproduce.run_reproduction
+    (numerical, exact steady state, multiple scales with the paper's and the
+    corrected forcing, Floquet stability, a verdict per case) and writes
+    table2.csv, table2.md, figure3/figure4 and stability_map (PNG and SVG),
+    report.md and a self-contained report.html.  The cases are the paper's, so
+    this command takes no case file.
+    """
+    with _handled(debug):
+        outdir = _out_dir(out)
+        from pamdyn.reproduce import run_reproduction
+
+        with _record_warnings() as caught, _progress("reproducing Table 2", quiet) as update:
+            warnings.simplefilter("always")
+
+            def step(description: str, fraction: float) -> None:
+                update(round(100.0 * fraction), 100, f"{description} (%)")
+
+            result = run_reproduction(outdir, progress=step)
+        messages = _unique([str(w.message) for w in caught])
+        document = {
+            "analysis": "reproduce",
+            "out_dir": str(result.out_dir),
+            "files": [str(f) for f in result.files],
+            "unavailable": list(result.unavailable),
+            "elapsed": _q(result.elapsed_s, "s"),
+            "table": result.table,
+            "warnings": messages,
+        }
+        if json_:
+            _print_json(document)
+        elif not quiet:
+            typer.echo(result.table)
+            for text in result.unavailable:
+                typer.echo(f"not available: {text}")
+            for f in result.files:
+                typer.echo(f"  wrote {f}")
+            typer.echo(f"done in {result.elapsed_s:.3g} s")
+        _report_warnings(messages, quiet)
 
 
 def main(argv: list[str] | None = None) -> None:
