@@ -49,15 +49,23 @@ def _spec(n: int, chunk_size: int):
     )
 
 
-def _run(name: str, executor, n: int, chunk_size: int, root: Path) -> float:
-    from pamdyn.sweep import run_sweep
+def _run(name: str, executor, n: int, chunk_size: int, root: Path, workers: int) -> float:
+    from pamdyn.sweep import SweepStore, run_sweep
 
     run_sweep(_spec(2 * chunk_size, chunk_size), root / f"warm-{name}.nc", executor=executor)
     t0 = time.perf_counter()
     ds = run_sweep(_spec(n, chunk_size), root / f"{name}.nc", executor=executor)
     seconds = time.perf_counter() - t0
     failed = int(ds.attrs["n_failed"])
-    print(f"  {name:<22} {n / seconds:12.0f} points/s  ({seconds:8.2f} s, {failed} failed)")
+    written = [e for e in SweepStore(root / f"{name}.nc").events() if e["event"] == "written"]
+    cpu = sum(e["cpu_seconds"] for e in written)
+    # busy: the share of the run's wall-clock time x workers that the workers spent on
+    # CPU in the chunks; below 100 % means waiting (other processes, I/O, scheduling)
+    print(
+        f"  {name:<22} {n / seconds:12.0f} points/s  ({seconds:8.2f} s, {failed} failed; "
+        f"{cpu / n * 1e6:6.1f} CPU-us/point in the chunks, workers busy "
+        f"{cpu / (seconds * workers):6.1%})"
+    )
     return n / seconds
 
 
@@ -80,15 +88,15 @@ def main() -> None:
     print(f"load average before: {load0:.2f} on {os.cpu_count()} cores")
     with tempfile.TemporaryDirectory(prefix="pamdyn-bench-") as tmp:
         root = Path(tmp)
-        base = _run("in-process (serial)", SerialExecutor(), args.points, args.chunk_size, root)
+        base = _run("in-process (serial)", SerialExecutor(), args.points, args.chunk_size, root, 1)
         rates = {}
         with ProcessPoolExecutor(max_workers=w) as pool:
             rates[f"{w} processes"] = _run(
-                f"{w} processes", pool, args.points, args.chunk_size, root
+                f"{w} processes", pool, args.points, args.chunk_size, root, w
             )
         with DaskExecutor(n_workers=w, threads_per_worker=1, processes=True) as dask:
             rates[f"Dask LocalCluster x{w}"] = _run(
-                f"Dask LocalCluster x{w}", dask, args.points, args.chunk_size, root
+                f"Dask LocalCluster x{w}", dask, args.points, args.chunk_size, root, w
             )
     load1 = os.getloadavg()[0]
     print(f"load average after: {load1:.2f} on {os.cpu_count()} cores")

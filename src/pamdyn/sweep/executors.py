@@ -101,7 +101,8 @@ class ProcessPoolExecutor(_Closing):
         Number of processes; default `os.cpu_count()`.
     mp_context : {"spawn", "forkserver", "fork"}, optional
         How workers start.  Default ``"spawn"``: safe with threads in the parent
-        (Dask, GUI event loops); each worker imports numpy/scipy once.
+        (Dask, GUI event loops, numba's OpenMP pool, which does not survive a
+        fork); each worker imports numpy/scipy once.
     max_pending : int, optional
         Most tasks in flight at once; default ``2 * max_workers``.
 

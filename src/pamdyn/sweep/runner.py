@@ -31,11 +31,13 @@ def compute_chunk(payload: Mapping[str, Any]) -> dict[str, Any]:
     Returns
     -------
     dict
-        The result of `evaluate_chunk` plus ``"seconds"``, the compute time in s.
+        The result of `evaluate_chunk` plus ``"seconds"`` and ``"cpu_seconds"``, the
+        wall-clock and CPU time of the computation in s (logged with the chunk).
     """
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     result = evaluate_chunk(payload["parameters"], payload["outputs"], payload["options"])
     result["seconds"] = time.perf_counter() - t0
+    result["cpu_seconds"] = time.process_time() - c0
     return result
 
 
@@ -145,7 +147,13 @@ def run_sweep(
         if todo:
             store.log("started", todo=len(todo), executor=repr(ex))
             for index, result in ex.map_unordered(compute_chunk, _tasks(spec, todo)):
-                store.write_chunk(spec, index, result, seconds=result.get("seconds", 0.0))
+                store.write_chunk(
+                    spec,
+                    index,
+                    result,
+                    seconds=result.get("seconds", 0.0),
+                    cpu_seconds=result.get("cpu_seconds", 0.0),
+                )
                 a, b = spec.chunk_bounds(index)
                 points_done += b - a
                 if progress is not None:

@@ -311,9 +311,19 @@ class SweepStore:
         return count
 
     def write_chunk(
-        self, spec: SweepSpec, index: int, result: Mapping[str, Any], *, seconds: float = 0.0
+        self,
+        spec: SweepSpec,
+        index: int,
+        result: Mapping[str, Any],
+        *,
+        seconds: float = 0.0,
+        cpu_seconds: float = 0.0,
     ) -> None:
-        """Write the result of chunk `index` (from `evaluate_chunk`) atomically and log it."""
+        """Write the result of chunk `index` (from `evaluate_chunk`) atomically and log it.
+
+        `seconds` and `cpu_seconds` (wall-clock and CPU time of the computation, s) go
+        into the log entry.
+        """
         import xarray as xr
 
         start, stop = spec.chunk_bounds(index)
@@ -337,7 +347,14 @@ class SweepStore:
         with _atomic(self.chunk_path(index)) as tmp:
             ds.to_netcdf(tmp, engine=netcdf_engine())
         n_failed = int(np.count_nonzero(np.asarray(result["status"]) == STATUS_FAILED))
-        self.log("written", chunk=index, points=n, failed=n_failed, seconds=round(seconds, 6))
+        self.log(
+            "written",
+            chunk=index,
+            points=n,
+            failed=n_failed,
+            seconds=round(seconds, 6),
+            cpu_seconds=round(cpu_seconds, 6),
+        )
 
     def read_chunk(self, index: int) -> Any:
         """Return chunk `index` as a loaded `xarray.Dataset`."""
