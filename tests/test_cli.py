@@ -70,6 +70,8 @@ def api_oscillator(k=12e3, ratio=1.0):
         ["stability"],
         ["sweep"],
         ["fit"],
+        ["reproduce"],
+        ["case", "init"],
     ],
     ids=lambda a: " ".join(a) or "pamdyn",
 )
