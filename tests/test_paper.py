@@ -234,3 +234,24 @@ def test_verdict_for_a_safe_case() -> None:
 def test_verdict_without_floquet_falls_back_on_the_long_run() -> None:
     out = paper.verdicts(DATA.case(1), stable=None, steady_swing=None, long_growth=1.5, lmax=0.074)
     assert "still growing" in out[0]
+
+
+@pytest.mark.slow
+def test_investigation_script_reruns_and_ranks_the_stated_definitions_near_the_top() -> None:
+    # the rerunnable investigation of docs/reproduction.md, in its quick form (~15 s)
+    import re
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[1] / "scripts" / "investigate_table2.py"
+    out = subprocess.run(
+        [sys.executable, str(script), "--quick", "--top", "1"],
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=300,
+    ).stdout
+    ranks = [int(r) for r in re.findall(r"rank (\d+) of", out)]
+    assert len(ranks) == 2
+    assert max(ranks) <= 5
