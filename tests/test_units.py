@@ -37,6 +37,7 @@ from pamdyn.units import UnitError, parse_angular_frequency, parse_quantity
         ("250 ms", "time", 0.25),
         ("15 mm/s", "velocity", 0.015),
         ("0.02", "dimensionless", 0.02),
+        ("2 %", "dimensionless", 0.02),
     ],
 )
 def test_parse_quantity_converts_to_si(text, dim, expected):
@@ -45,10 +46,17 @@ def test_parse_quantity_converts_to_si(text, dim, expected):
 
 @pytest.mark.parametrize(
     ("value", "dim"),
-    [(12000, "stiffness"), (12000.0, "stiffness"), (0.074, "length"), (30e3, "pressure")],
+    [
+        (12000, "stiffness"),
+        (12000.0, "stiffness"),
+        ("12000", "stiffness"),
+        (0.074, "length"),
+        ("7.4e-2", "length"),
+        (30e3, "pressure"),
+    ],
 )
 def test_bare_numbers_are_si(value, dim):
-    assert parse_quantity(value, dim) == float(value)
+    assert parse_quantity(value, dim) == pytest.approx(float(value), rel=1e-15)
 
 
 @pytest.mark.parametrize(
@@ -83,6 +91,7 @@ def test_bare_frequency_is_ambiguous(value):
         ("6.4 kg", "frequency", r"expected a frequency.*a mass"),
         ("12 furlongs/fortnight^3", "stiffness", "expected a stiffness"),
         ("12 N/mm", "dimensionless", "expected a plain number"),
+        ("12 %", "stiffness", "expected a stiffness"),
         ("12 bananas", "stiffness", "unknown unit"),
         ("twelve", "stiffness", "unknown unit|not a number"),
         ("", "stiffness", "empty"),

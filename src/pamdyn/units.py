@@ -171,6 +171,10 @@ def parse_quantity(value: object, dim: Dimension | str) -> float:
         return number
     if not isinstance(value, str):
         raise UnitError(f"expected {_expected(d)}; got {value!r} of type {type(value).__name__}")
+    try:  # a number written as a string, "12000": SI, like a bare number
+        return float(value.strip())
+    except ValueError:
+        pass
     q = _quantity(value)
     target = _registry().Unit(d.si)
     if q.dimensionality != target.dimensionality:
