@@ -361,10 +361,11 @@ def sweep_sensitivity(
     executor : optional
         As for `run_sweep`.
     path : str or Path, optional
-        Where to keep the evaluations (a resumable sweep store); default a
-        temporary directory, deleted afterwards.
+        Where to keep the evaluations (a sweep store, see `run_sweep`); default a
+        temporary directory, deleted afterwards.  Without `resume`, an existing
+        store at `path` is overwritten.
     resume : bool, optional
-        Resume the evaluations at `path`.
+        Resume interrupted evaluations at `path` (same ranges, `n` and seed).
     chunk_size : int, optional
         Points per chunk.
     seed : int, optional
