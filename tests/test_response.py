@@ -157,3 +157,16 @@ def test_plot_steady_orbit():
     line = ax.get_lines()[0]
     assert np.ptp(line.get_ydata()) == pytest.approx(float(s.peak_to_peak_mm[1]), rel=1e-3)
     plt.close(ax.figure)
+
+
+def test_a_failing_mms_overlay_is_reported_not_raised(monkeypatch):
+    import pamdyn.mms
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(pamdyn.mms, "frequency_response_mms", broken)
+    fr = frequency_response(frequency_ratio=np.linspace(0.9, 1.1, 21))
+    assert fr.mms_curves == ()
+    assert any("MMS overlay failed" in n and "boom" in n for n in fr.notes)
+    assert np.all(np.isfinite(fr.amplitude_mm))

@@ -434,7 +434,10 @@ def frequency_response(
     curves: tuple[MMSCurve, ...] = ()
     mms_bands: tuple[MMSBand, ...] = ()
     if mms:
-        curves, mms_bands, mms_notes = _mms_overlays(base, W)
+        try:
+            curves, mms_bands, mms_notes = _mms_overlays(base, W)
+        except Exception as exc:  # an optional overlay: its failure is reported, not raised
+            mms_notes = (f"MMS overlay failed ({type(exc).__name__}: {exc}); exact curve only.",)
         notes.extend(mms_notes)
     to_hz = float(np.asarray(base.omega0)) / (2.0 * np.pi)
     out = FrequencyResponse(
