@@ -729,3 +729,24 @@ def test_reproduce_end_to_end(tmp_path):
     table = (tmp_path / "table2.csv").read_text()
     assert "13.37" in table  # Table 2, case 1, simple resonance, mean (paper column)
     assert (tmp_path / "report.html").read_text().lstrip().lower().startswith("<!doctype html")
+
+
+@pytest.mark.parametrize(
+    ("override", "row", "column", "expected"),
+    [
+        ("simulation.duration=0.5 s", -1, 0, 0.5),  # the run ends at 0.5 s
+        ('simulation.initial={x="15 mm", v="-20 mm/s"}', 0, 2, 0.015),  # starts at x0
+        ('simulation.initial={x="15 mm", v="-20 mm/s"}', 0, 3, -0.020),  # and v0
+        ("simulation.initial=rest", 0, 2, 0.0),  # at the unstressed position
+    ],
+)
+def test_simulation_options_reach_the_integration(tmp_path, override, row, column, expected):
+    # the override comes last: a later --set of one of an exclusive pair replaces the other
+    result = run(
+        "simulate", "--set", "simulation.samples_per_period=16", "--set", "simulation.periods=4",
+        "--set", "simulation.mms=none", "--set", override,
+        "--out", tmp_path, "--no-plot", "--quiet",
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    _, data = read_csv(tmp_path / "time_response.csv")
+    assert data[row, column] == pytest.approx(expected, rel=1e-12, abs=1e-15)
