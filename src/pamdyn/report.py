@@ -443,7 +443,7 @@ def reproduction_blocks(
                 "of cases 1, 2, 4 and 5 within 1 % at both resonances.",
                 "Simple-resonance amplitudes (3.70, 3.35, 7.45, 2.83 mm) are not steady "
                 "amplitudes: Eq. (7) as printed (damping 2*eps*mu, a damping ratio of 0.002) "
-                "has a steady swing of 48-489 mm at exact resonance. They are reproduced "
+                "has steady amplitudes of 48-489 mm at exact resonance. They are reproduced "
                 "(within 5 %) by the first 9 tau (1.4 excitation cycles, about 0.23 s) of the "
                 "response from the static position with damping 2*mu*x' instead of "
                 "2*eps*mu*x'.",
