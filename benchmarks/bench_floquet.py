@@ -65,13 +65,22 @@ def main() -> None:
     chart = stability_chart(x=x, y=y, mms_orders=())  # warm-up: loads the numba cache
     warm = time.perf_counter() - t0
     osc = chart.floquet.oscillator
-    print(f"pamdyn Floquet chart benchmark, {n} x {n} = {n * n} points, {os.cpu_count()} cores")
+    load = os.getloadavg()[0]
+    print(
+        f"pamdyn Floquet chart benchmark, {n} x {n} = {n * n} points, {os.cpu_count()} cores "
+        f"(1-min load average {load:.2f}; other processes inflate the wall times)"
+    )
     print(f"  first call (numba compile or cache load included): {warm:.3f} s")
 
     wall_chart, med_chart, cpu_chart = best_of(
         lambda: stability_chart(x=x, y=y, mms_orders=()), args.repeat
     )
     wall_fl, med_fl, cpu_fl = best_of(lambda: floquet_analysis(osc), args.repeat)
+    wall_mms, med_mms, cpu_mms = best_of(lambda: stability_chart(x=x, y=y), args.repeat)
+    print(
+        f"  stability_chart with MMS overlay:  best {wall_mms:.4f} s, median {med_mms:.4f} s "
+        f"wall, {cpu_mms:.4f} s CPU"
+    )
     steps = chart.floquet.steps_per_period
     print(
         f"  stability_chart (grid + Floquet): best {wall_chart:.4f} s, median {med_chart:.4f} s "
@@ -102,7 +111,10 @@ def main() -> None:
         f"grid points ({loop:.2f} s) and extrapolated to {n * n} points: {loop_all:.1f} s"
     )
     ratio = loop_all / wall_chart
-    print(f"  speed-up of the chart over the loop: {ratio:,.0f} x (target >= 5,000 x)")
+    print(
+        f"  speed-up of the chart over the loop: {ratio:,.0f} x wall (target >= 5,000 x); "
+        f"{loop_all / cpu_chart:,.0f} x in CPU time"
+    )
     print(
         f"  chart time target <= 0.1 s: {'met' if wall_chart <= 0.1 else 'NOT met'} "
         f"(best wall {wall_chart:.4f} s; CPU {cpu_chart:.4f} s on 2 threads)"

@@ -295,7 +295,8 @@ def steps_per_period(
         relative = beta / max(a0, 1.0)
         gain = (modulation_ref / max(relative, 1e-300)) ** (1.0 / 3.0)
         gain = min(max(gain, 1.0), 2.0)
-        h = kappa * gain / (math.sqrt(w) + omega_weight * W)
+        mix = (abs(b1[i]) + 2.0 * abs(b2[i])) / beta if beta > 0.0 else 1.0
+        h = kappa * gain / (math.sqrt(w) + omega_weight * mix * W)
         h = min(h, math.sqrt(max_phase_sq) / math.sqrt(max(w, 1e-300)))
         if w0[i] - beta < 0.0:
             G = 0.0

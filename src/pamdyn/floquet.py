@@ -74,12 +74,12 @@ _METHODS = ("auto", "numba", "numpy", "solve_ivp")
 
 _FloatArray: TypeAlias = NDArray[np.float64]
 
-#: Step size constant of the rule h = KAPPA g / (sqrt(max|w|) + 0.9 Omega) (see
+#: Step size constant of the rule h = KAPPA g / (sqrt(max|w|) + 0.7 m Omega) (see
 #: `steps_per_period`); calibrated so that the trace error stays below ~4e-10 of
 #: max(1, |tr M|) on Eq. (7) and Mathieu test sets (docs/theory/floquet.md).
-_KAPPA = 0.15
+_KAPPA = 0.17
 #: Weight of the excitation frequency in the step rule (see `steps_per_period`).
-_OMEGA_WEIGHT = 0.9
+_OMEGA_WEIGHT = 0.7
 #: Modulation depth (|beta1| + |beta2|)/max(|alpha|, 1) at which the step gain is 1.
 _MODULATION_REF = 0.35
 #: Quadrature nodes of the growth exponent G (only where w < 0 somewhere).
@@ -137,8 +137,10 @@ def steps_per_period(
 ) -> NDArray[np.int64]:
     r"""Return the number of Magnus steps per period used for Hill's equation.
 
-    The step is :math:`h = \kappa g/(\sqrt{w_{max}} + 0.9\,\Omega)` with
-    :math:`w_{max} = |\alpha| + |\beta_1| + |\beta_2|`, :math:`\kappa = 0.15` and a
+    The step is :math:`h = \kappa g/(\sqrt{w_{max}} + 0.7\,m\Omega)` with
+    :math:`w_{max} = |\alpha| + |\beta_1| + |\beta_2|`, :math:`\kappa = 0.17`, the
+    harmonic mix :math:`m = (|\beta_1| + 2|\beta_2|)/(|\beta_1| + |\beta_2|)` (the
+    :math:`\cos 2\Omega\tau` term varies twice as fast) and a
     gain :math:`g = \min(2, \max(1, (0.35/r)^{1/3}))` for the modulation depth
     :math:`r = (|\beta_1| + |\beta_2|)/\max(|\alpha|, 1)` (the Magnus error
     vanishes with the modulation, at least like :math:`r^2`), further reduced by
@@ -170,7 +172,13 @@ def steps_per_period(
     # weak modulation: larger steps (the Magnus error vanishes with the modulation)
     relative = beta / np.maximum(a0, 1.0)
     gain = np.clip((_MODULATION_REF / np.maximum(relative, 1e-300)) ** (1.0 / 3.0), 1.0, 2.0)
-    h = _KAPPA * gain / (np.sqrt(w) + _OMEGA_WEIGHT * W)
+    # the cos 2 Omega tau term varies twice as fast: weight Omega by the harmonic mix
+    mix = np.where(
+        beta > 0.0,
+        (np.abs(sin_coeff) + 2.0 * np.abs(cos2_coeff)) / np.where(beta > 0.0, beta, 1.0),
+        1.0,
+    )
+    h = _KAPPA * gain / (np.sqrt(w) + _OMEGA_WEIGHT * mix * W)
     h = np.minimum(h, math.sqrt(_MAX_PHASE_SQ) / np.sqrt(np.maximum(w, 1e-300)))
     # Where w < 0 during part of the period the solutions grow like exp(G) inside it,
     # G = int sqrt(max(0, -w)) ds over half a period, and the trace (which stays O(1)
