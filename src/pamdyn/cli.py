@@ -755,7 +755,7 @@ def steady(
                 ),
             ]
         if not no_plot and has_state:
-            files += _steady_figure(t, x, state, outdir / "steady_state", formats, case, set_)
+            files += _steady_figure(state, outdir / "steady_state", formats, case, set_)
         files.append(outdir / "steady_state.json")
         document["files"] = [str(f) for f in files]
         io.write_json(outdir / "steady_state.json", document)
@@ -787,30 +787,19 @@ def _steady_line(summary: dict[str, Any]) -> str:
 
 
 def _steady_figure(
-    t: Any,
-    x: Any,
-    state: Any,
-    stem: Path,
-    formats: tuple[str, ...],
-    case: Case,
-    sets: list[str] | None,
+    state: Any, stem: Path, formats: tuple[str, ...], case: Case, sets: list[str] | None
 ) -> list[Path]:
-    import types
-
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     from pamdyn import io
-    from pamdyn.plotting.time import plot_time_response
+    from pamdyn.plotting.response import plot_steady_orbit
 
     fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
     try:
-        orbit = types.SimpleNamespace(t=t, x=x)
-        plot_time_response(orbit, ax=ax, label="periodic steady state (harmonic balance)")
-        ax.axhline(_scalar(state.mean_mm), color="0.5", lw=0.8, ls=":", label="mean")
-        ax.legend(loc="best", fontsize="small")
+        plot_steady_orbit(state, ax=ax, periods=case.values["steady"]["periods"])
         fig.suptitle(_figure_title(case, sets), fontsize="medium")
         return [io.write_figure(stem.with_suffix(f".{f}"), fig, dpi=150) for f in formats]
     finally:
