@@ -134,3 +134,11 @@ def test_dask_executor_starts_and_closes_its_own_local_cluster():
         client = ex.client
     assert got == [(0, 0), (1, 1), (2, 2)]
     assert client.status == "closed"
+
+
+@pytest.mark.parametrize("chunk_size", [3, 24])
+def test_results_do_not_depend_on_the_chunking(serial, tmp_path, chunk_size):
+    # each point's values come from elementwise (or per-point converged) computations,
+    # so which chunk a point lands in must not change them
+    spec = SweepSpec.from_dict({**SPEC.to_dict(), "chunk_size": chunk_size})
+    _assert_same(serial, run_sweep(spec, tmp_path / "c.nc"))
