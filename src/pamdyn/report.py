@@ -446,7 +446,10 @@ def reproduction_blocks(
                 "has steady amplitudes of 48-489 mm at exact resonance. They are reproduced "
                 "(within 5 %) by the first 9 tau (1.4 excitation cycles, about 0.23 s) of the "
                 "response from the static position with damping 2*mu*x' instead of "
-                "2*eps*mu*x'.",
+                "2*eps*mu*x'. The detuning is not determined by the table (sigma = +-1 fit "
+                "as well); pamdyn states sigma = 0. Even under that damping the steady "
+                "amplitudes would be 24, 22, 49 and 4.8 mm for cases 1, 2, 4, 5, all above the "
+                "printed ones: the table holds the start of the motion, not its end.",
                 "Principal-resonance amplitudes (0.58, 0.56, 1.01, 0.58 mm) are reproduced "
                 "within 1 % by the paper's own multiple-scales forcing (the parametric "
                 "terms acting on the motion about the static position only) over the first "
