@@ -287,6 +287,10 @@ def test_table2_rows_carry_units(table2):
     assert ds["growth_rate_per_s"].attrs["units"] == "1/s"
 
 
+def test_table2_records_the_negative_pressure_of_case_3(table2):
+    assert any("P0 exceeds the mean pressure" in n for n in table2.notes)
+
+
 def test_table2_rejects_bad_case():
     with pytest.raises(ValueError, match="case"):
         charts.paper_case_stability([(1.0, 2.0)])

@@ -404,3 +404,32 @@ def test_mms_second_order_simple_curves_approach_exact_boundaries_as_P0_to_0():
     assert slope > 3.5  # vs a width slope of 2
     assert rel2[-1] < 1e-4
     assert min(rel1) > 0.2  # first order does not converge here (errata M12 / F2)
+
+
+def test_numpy_and_numba_multipliers_agree():
+    # The post-processing twins (numba kernel and numpy) on hyperbolic and elliptic points.
+    W = np.linspace(0.3, 2.5, 400)
+    o = osc(Omega=W, p1=0.6, p2=0.3, mu=0.01)
+    a = fq.floquet_analysis(o, method="numba")
+    b = fq.floquet_analysis(o, method="numpy")
+    assert np.any(a.multiplier_sign == 1)
+    assert np.any(a.multiplier_sign == -1)
+    assert np.any(a.multiplier_sign == 0)
+    np.testing.assert_array_equal(a.multiplier_sign, b.multiplier_sign)
+    np.testing.assert_array_equal(a.stable, b.stable)
+    np.testing.assert_allclose(a.multipliers, b.multipliers, rtol=1e-11, atol=1e-13)
+    np.testing.assert_allclose(a.exponents, b.exponents, rtol=1e-11, atol=1e-13)
+    np.testing.assert_allclose(a.growth_rate, b.growth_rate, rtol=1e-10, atol=1e-13)
+
+
+def test_compiled_step_rule_equals_numpy_step_rule():
+    rng = np.random.default_rng(11)
+    n = 20000
+    args = (
+        rng.uniform(-3.0, 30.0, n),
+        rng.uniform(-3.0, 3.0, n) * (rng.random(n) > 0.1),
+        rng.uniform(-1.0, 1.0, n) * (rng.random(n) > 0.1),
+        np.exp(rng.uniform(math.log(0.05), math.log(4.0), n)),
+    )
+    np.testing.assert_array_equal(fq._steps(*args, "numba"), fq.steps_per_period(*args))
+    assert np.all(fq.steps_per_period(*args) % 2 == 0)

@@ -630,6 +630,9 @@ class CaseStability:
         :math:`\Omega` values (1: simple, 2: principal parametric resonance).
     floquet : FloquetResult
         Full results, shape (n_cases, n_ratios).
+    notes : tuple of str
+        Model-validity warnings raised while building the cases (case 3 of Table 2
+        has P0 > Pm, a negative gauge pressure), recorded once each.
     """
 
     labels: tuple[str, ...]
@@ -639,6 +642,7 @@ class CaseStability:
     mu: _FloatArray
     frequency_ratios: _FloatArray
     floquet: FloquetResult
+    notes: tuple[str, ...] = ()
 
     @property
     def stable(self) -> NDArray[np.bool_]:
@@ -772,13 +776,15 @@ def paper_case_stability(
     sys_ = dataclasses.replace(
         base, stiffness=k[:, None], damping=NondimensionalDamping(mu=mu[:, None], eps=eps)
     )
-    with warnings.catch_warnings():
-        # case 3 has P0 > Pm (negative gauge pressure): the paper's own choice
-        warnings.simplefilter("ignore", category=UserWarning)
+    notes: list[str] = []
+    with warnings.catch_warnings(record=True) as caught:
+        # case 3 has P0 > Pm (negative gauge pressure): the paper's own choice, recorded
+        warnings.simplefilter("always")
         pressure = sys_.tuned_pressure(
             mean=Pm[:, None], amplitude=P0[:, None], frequency_ratio=ratios[None, :]
         )
         osc = NondimensionalOscillator.from_system(sys_, pressure, eps=eps)
+    _collect(notes, caught)
     result = floquet_analysis(osc, rtol=rtol, method=method)
     return CaseStability(
         labels=labels,
@@ -788,4 +794,5 @@ def paper_case_stability(
         mu=mu,
         frequency_ratios=ratios,
         floquet=result,
+        notes=tuple(notes),
     )
