@@ -750,3 +750,11 @@ def test_simulation_options_reach_the_integration(tmp_path, override, row, colum
     assert result.exit_code == 0, result.output
     _, data = read_csv(tmp_path / "time_response.csv")
     assert data[row, column] == pytest.approx(expected, rel=1e-12, abs=1e-15)
+
+
+def test_version():
+    import pamdyn
+
+    result = run("--version")
+    assert result.exit_code == 0
+    assert result.stdout.strip() == f"pamdyn {pamdyn.__version__}"

@@ -62,6 +62,27 @@ case_app = typer.Typer(
 )
 app.add_typer(case_app, name="case")
 
+
+def _version(value: bool) -> None:
+    if value:
+        from pamdyn import __version__
+
+        typer.echo(f"pamdyn {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version", callback=_version, is_eager=True, help="Print the version and exit."
+        ),
+    ] = False,
+) -> None:
+    """Dynamic analysis of a mass on a spring, a damper and a pneumatic artificial muscle."""
+
+
 # ------------------------------------------------------------ common options
 CaseFile = Annotated[
     Path | None,
