@@ -129,6 +129,19 @@ def test_long_integration_from_rest_converges_to_the_orbit(Omega, mu):
     assert np.max(np.abs(r.x_nd[last] - x_hb)) <= 1e-7 * scale
 
 
+@pytest.mark.parametrize("Omega", [0.5, 1.0, 3.0])
+def test_table1_response_from_rest_settles_on_the_orbit(Omega):
+    # Source: a second method, the exact one-period/monodromy propagation of Eq. (7)
+    # (pamdyn.propagate, itself tested against full-span DOP853) from rest over 30 decay
+    # times 1/(eps mu) = 15000 tau at the paper's damping zeta = 0.002.
+    _, _, osc = _table1(Omega)
+    s = periodic_steady_state(osc)
+    r = simulate(osc, tau_end=30.0 / 0.002, initial="rest", method="monodromy", rtol=1e-12)
+    last = r.tau >= r.tau[-1] - float(osc.period)
+    err = np.max(np.abs(r.x_nd[last] - s.displacement(r.tau[last])))
+    assert err <= 1e-7 * float(s.amplitude)
+
+
 def test_unstable_trivial_state_gives_nan_with_status_and_message():
     # Source: Floquet analysis; Omega = 2 lies in the principal tongue of Table 1.
     _, _, osc = _table1(2.0)
