@@ -55,7 +55,7 @@ def main() -> None:
     ap.add_argument("--n", type=int, default=400, help="grid points per axis (default 400)")
     ap.add_argument("--subset", type=int, default=200, help="points timed with solve_ivp")
     ap.add_argument("--check", type=int, default=40, help="points checked at rtol 1e-12")
-    ap.add_argument("--repeat", type=int, default=7, help="repetitions of the chart timing")
+    ap.add_argument("--repeat", type=int, default=15, help="repetitions of the chart timing")
     args = ap.parse_args()
     n = args.n
     x = ("frequency", np.linspace(0.5, 14.0, n))

@@ -224,50 +224,64 @@ def full_period_monodromy(
     return out
 
 
+@nb.njit(inline="always", cache=True, fastmath={"contract"}, error_model="numpy")
+def _multiplier_point(
+    p: float,
+    q: float,
+    c: float,
+    T: float,
+    i: int,
+    rho: np.ndarray,
+    exps: np.ndarray,
+    log_max: np.ndarray,
+    sign: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """Write the multipliers, exponents, ln max|rho| and sign of point i (see floquet)."""
+    s = p + q
+    pq = p * q
+    root = math.sqrt(abs(pq))
+    decay = math.exp(-c * T)
+    if pq > 0.0:
+        u = 2.0 * min(abs(p), abs(q)) + 2.0 * root
+        lb = math.log1p(u)
+        if s < 0.0:
+            big = -(1.0 + u)
+            theta = math.pi
+            sign[i] = -1
+        else:
+            big = 1.0 + u
+            theta = 0.0
+            sign[i] = 1
+        rho[i, 0] = complex(decay * big, 0.0)
+        rho[i, 1] = complex(decay / big, 0.0)
+        exps[i, 0] = complex(lb / T - c, theta / T)
+        exps[i, 1] = complex(-lb / T - c, theta / T)
+    else:
+        lb = 0.0
+        r = math.hypot(s, 2.0 * root)
+        cs = s / r
+        sn = 2.0 * root / r
+        theta = math.atan2(2.0 * root, s)
+        sign[i] = 0
+        rho[i, 0] = complex(decay * cs, decay * sn)
+        rho[i, 1] = complex(decay * cs, -decay * sn)
+        exps[i, 0] = complex(-c, theta / T)
+        exps[i, 1] = complex(-c, -theta / T)
+    log_max[i] = lb - c * T
+
+
 @nb.njit(parallel=True, cache=True, fastmath={"contract"}, error_model="numpy")
 def multipliers_from_products(
     P: np.ndarray, Q: np.ndarray, c: np.ndarray, T: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - compiled
-    """Multipliers, ln max|rho|, exponents and sign (twin of floquet._multipliers_numpy)."""
+    """Return multipliers, ln max|rho|, exponents and sign (twin of floquet._multipliers)."""
     n = P.size
     rho = np.empty((n, 2), dtype=np.complex128)
     exps = np.empty((n, 2), dtype=np.complex128)
     log_max = np.empty(n)
     sign = np.empty(n, dtype=np.int8)
     for i in nb.prange(n):
-        p = P[i]
-        q = Q[i]
-        s = p + q
-        pq = p * q
-        root = math.sqrt(abs(pq))
-        decay = math.exp(-c[i] * T[i])
-        if pq > 0.0:
-            u = 2.0 * min(abs(p), abs(q)) + 2.0 * root
-            lb = math.log1p(u)
-            if s < 0.0:
-                big = -(1.0 + u)
-                theta = math.pi
-                sign[i] = -1
-            else:
-                big = 1.0 + u
-                theta = 0.0
-                sign[i] = 1
-            rho[i, 0] = complex(decay * big, 0.0)
-            rho[i, 1] = complex(decay / big, 0.0)
-            exps[i, 0] = complex(lb / T[i] - c[i], theta / T[i])
-            exps[i, 1] = complex(-lb / T[i] - c[i], theta / T[i])
-        else:
-            lb = 0.0
-            r = math.hypot(s, 2.0 * root)
-            cs = s / r
-            sn = 2.0 * root / r
-            theta = math.atan2(2.0 * root, s)
-            sign[i] = 0
-            rho[i, 0] = complex(decay * cs, decay * sn)
-            rho[i, 1] = complex(decay * cs, -decay * sn)
-            exps[i, 0] = complex(-c[i], theta / T[i])
-            exps[i, 1] = complex(-c[i], -theta / T[i])
-        log_max[i] = lb - c[i] * T[i]
+        _multiplier_point(P[i], Q[i], c[i], T[i], i, rho, exps, log_max, sign)
     return rho, log_max, exps, sign
 
 
