@@ -170,3 +170,20 @@ def test_a_failing_mms_overlay_is_reported_not_raised(monkeypatch):
     assert fr.mms_curves == ()
     assert any("MMS overlay failed" in n and "boom" in n for n in fr.notes)
     assert np.all(np.isfinite(fr.amplitude_mm))
+
+
+def test_frequencies_in_hz_and_export():
+    # Source: Eq. (5) via PAMSystem.natural_frequency: Omega = 2 pi f / omega0.
+    system = PAMSystem.from_paper()
+    p = system.tuned_pressure(mean=30e3, amplitude=7e3, frequency_ratio=1.0)
+    w0 = system.natural_frequency(p)
+    f = np.array([3.0, 9.0, 20.0])
+    fr = frequency_response(frequency_hz=f, mms=False)
+    np.testing.assert_allclose(fr.frequency_hz, f, rtol=1e-14)
+    np.testing.assert_allclose(fr.Omega, 2 * np.pi * f / w0, rtol=1e-14)
+    ds = fr.to_xarray()
+    assert ds["amplitude"].attrs["units"] == "mm"
+    assert ds["frequency"].attrs["units"] == "Hz"
+    np.testing.assert_array_equal(ds["mean"].values, fr.mean_mm)
+    with pytest.raises(ValueError, match="at most one"):
+        frequency_response(frequency_hz=f, frequency_ratio=[1.0])

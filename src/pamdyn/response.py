@@ -21,6 +21,7 @@ from __future__ import annotations
 import importlib.util
 import warnings
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -160,6 +161,43 @@ class FrequencyResponse:
     def message(self) -> str:
         """The harmonic-balance summary and the notes."""
         return " ".join((self.steady.message, *self.notes))
+
+    def to_xarray(self) -> Any:
+        """Return the curve as an `xarray.Dataset` over frequency (imports xarray).
+
+        Variables ``mean``, ``amplitude``, ``peak_to_peak`` (mm), ``stable``,
+        ``status``, the validity flags, and the coordinate ``Omega``; bands and
+        notes go to the attributes.  Every variable carries its ``units``.
+        """
+        import xarray as xr
+
+        s = self.steady
+        dims = ("frequency",)
+        data: dict[str, Any] = {
+            "mean": (dims, self.mean_mm, {"units": "mm", "long_name": "steady mean position"}),
+            "amplitude": (dims, self.amplitude_mm, {"units": "mm", "long_name": "(max-min)/2"}),
+            "peak_to_peak": (dims, self.peak_to_peak_mm, {"units": "mm"}),
+            "status": (dims, np.asarray(s.status), {"units": "1"}),
+        }
+        for name in ("stable", "swing_exceeds_lmax", "negative_pressure", "beyond_linear_range"):
+            value = getattr(s, name)
+            if value is not None:
+                data[name] = (dims, np.asarray(value), {"units": "1"})
+        return xr.Dataset(
+            data,
+            coords={
+                "frequency": (dims, self.frequency_hz, {"units": "Hz"}),
+                "Omega": (dims, self.Omega, {"units": "1", "long_name": "frequency ratio"}),
+            },
+            attrs={
+                "pressure_mean_Pa": self.pressure_mean,
+                "pressure_amplitude_Pa": self.pressure_amplitude,
+                "omega0_rad_per_s": self.omega0,
+                "unstable_bands_hz": self.unstable_bands_hz.reshape(-1).tolist(),
+                "notes": " ".join(self.notes),
+                "method": "harmonic balance of Eq. (7) (pamdyn.steady); Floquet stability",
+            },
+        )
 
     def at(self, frequency_hz: float) -> str:
         """Return the steady state nearest to `frequency_hz` in words, with units."""
@@ -348,6 +386,7 @@ def frequency_response(
     mean: float = 30e3,
     amplitude: float = 7e3,
     frequency_ratio: ArrayLike | None = None,
+    frequency_hz: ArrayLike | None = None,
     ratio_range: tuple[float, float] = DEFAULT_RATIO_RANGE,
     points: int = 1201,
     tol: float = DEFAULT_TOLERANCE,
@@ -366,6 +405,9 @@ def frequency_response(
         :math:`P_m` and :math:`P_0` in Pa; default 30 kPa and 7 kPa (Table 1).
     frequency_ratio : array_like, optional
         Explicit Ω values; default `frequency_grid` over `ratio_range`.
+    frequency_hz : array_like, optional
+        Explicit excitation frequencies in Hz instead (converted with
+        :math:`\omega_0(P_m, P_0)`, Eq. 5); not together with `frequency_ratio`.
     ratio_range : (float, float), optional
         Range of :math:`\Omega = \bar\Omega/\omega_0`; default (0.2, 4).
     points : int, optional
@@ -410,6 +452,11 @@ def frequency_response(
             f"parameter shape {base.shape}. Call `frequency_response` once per system."
         )
     e = float(np.asarray(base.eps))
+    if frequency_ratio is not None and frequency_hz is not None:
+        raise ValueError("give at most one of `frequency_ratio` and `frequency_hz`; got both.")
+    if frequency_hz is not None:
+        f = np.asarray(_validate.positive("frequency_hz", frequency_hz, "Hz"), dtype=np.float64)
+        frequency_ratio = 2.0 * np.pi * f / float(np.asarray(base.omega0))
     if frequency_ratio is None:
         W = frequency_grid(
             ratio_range,
