@@ -230,3 +230,35 @@ def test_long_point_lists_are_not_copied_into_the_attributes(tmp_path):
     assert json.loads(ds.attrs["spec"])["points"]["n"] == 1001
     np.testing.assert_array_equal(ds["stiffness"].values, k)  # the values are coordinates
     assert SweepStore(tmp_path / "a.nc").spec().n_points == 1001  # and in the manifest
+
+
+def _big_integers(model, **options):
+    return {"test_big": np.full(model.n, 2**40, dtype=np.int64)}
+
+
+def test_formats_chunks_netcdf3_final_netcdf4_and_wide_integers_survive(tmp_path):
+    pytest.importorskip("h5py")
+    from pamdyn.sweep import Output, Variable, register_output
+    from pamdyn.sweep.outputs import OUTPUTS
+
+    register_output(
+        Output(
+            name="test_big",
+            description="an int64 beyond int32",
+            variables=(Variable(name="test_big", units="1", long_name="2^40", dtype="int64"),),
+            compute=_big_integers,
+        ),
+        replace=True,
+    )
+    try:
+        spec = SweepSpec(design=Grid(axes={"stiffness": [8e3, 12e3]}), outputs=("test_big",))
+        ds = run_sweep(spec, tmp_path / "a.nc")
+    finally:
+        OUTPUTS.pop("test_big")
+    assert (ds["test_big"].values == 2**40).all()
+    store = SweepStore(tmp_path / "a.nc")
+    assert store.chunk_path(0).read_bytes()[:4] == b"\x89HDF"  # needed NetCDF-4
+    assert (tmp_path / "a.nc").read_bytes()[:4] == b"\x89HDF"  # the result: NetCDF-4
+    plain = run_sweep(_spec(), tmp_path / "b.nc")
+    assert plain.sizes["stiffness"] == 3
+    assert SweepStore(tmp_path / "b.nc").chunk_path(0).read_bytes()[:3] == b"CDF"  # fast

@@ -7,9 +7,10 @@ A sweep whose results go to ``maps.nc`` keeps its work in the directory
     The spec (`SweepSpec.to_dict`), its fingerprint, the number of points and
     chunks, the pamdyn version and the creation time.
 ``chunk-000012.nc``
-    The results of chunk 12 (NetCDF; see `netcdf_engine`), written to a temporary
-    file and moved into place with `os.replace`, so a chunk file is either
-    complete or absent -- an interrupted sweep never leaves half a chunk.
+    The results of chunk 12 (NetCDF-3 for speed, NetCDF-4 if a value needs it),
+    written to a temporary file and moved into place with `os.replace`, so a chunk
+    file is either complete or absent -- an interrupted sweep never leaves half a
+    chunk.
 ``log.jsonl``
     One JSON line per event (``created``, ``resumed``, ``written``,
     ``finished``...), appended and flushed to disk.  It is a record for humans and
@@ -80,6 +81,22 @@ def netcdf_engine() -> Literal["h5netcdf", "scipy"]:
     import importlib.util
 
     return "h5netcdf" if importlib.util.find_spec("h5py") is not None else "scipy"
+
+
+def _chunk_engine(dataset: Any) -> Literal["h5netcdf", "scipy"]:
+    """Return the engine for a chunk file: NetCDF-3 (SciPy) unless a value needs NetCDF-4.
+
+    Chunk files are internal; SciPy's NetCDF-3 writer is about 25 times faster than
+    h5netcdf for small files, which matters when a chunk takes 0.1 s to compute.
+    NetCDF-3 has no 64-bit integers, so a chunk with an int64 value outside the int32
+    range is written as NetCDF-4 (the reader tells the formats apart).
+    """
+    i32 = np.iinfo(np.int32)
+    for var in dataset.variables.values():
+        a = np.asarray(var.values)
+        if a.dtype == np.int64 and a.size and (a.min() < i32.min or a.max() > i32.max):
+            return netcdf_engine()
+    return "scipy"
 
 
 def _read_engine(path: Path) -> Literal["h5netcdf", "scipy"]:
@@ -345,7 +362,7 @@ class SweepStore:
         if ds.sizes["point"] != n:  # pragma: no cover - guarded by evaluate_chunk
             raise ValueError(f"chunk {index} has {ds.sizes['point']} points; expected {n}.")
         with _atomic(self.chunk_path(index)) as tmp:
-            ds.to_netcdf(tmp, engine=netcdf_engine())
+            ds.to_netcdf(tmp, engine=_chunk_engine(ds))
         n_failed = int(np.count_nonzero(np.asarray(result["status"]) == STATUS_FAILED))
         self.log(
             "written",
