@@ -150,3 +150,8 @@ def test_small_perturbations_do_not_warn():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         NondimensionalOscillator(**BASE)
+
+
+def test_shape_includes_the_scales():
+    osc = NondimensionalOscillator(**BASE, omega0=np.array([30.0, 40.0]), length=1.0)
+    assert osc.shape == (2,)

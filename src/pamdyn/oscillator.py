@@ -228,10 +228,9 @@ class NondimensionalOscillator:
     # --------------------------------------------------------------- properties
     @property
     def shape(self) -> tuple[int, ...]:
-        """Broadcast shape of the coefficients (``()`` for a single oscillator)."""
-        return np.broadcast_shapes(
-            *(np.shape(getattr(self, n)) for n in ("eps", "mu", *_COEFFICIENTS, "Omega"))
-        )
+        """Broadcast shape of the coefficients and scales (``()`` for one oscillator)."""
+        names = ("eps", "mu", *_COEFFICIENTS, "Omega", "omega0", "length")
+        return np.broadcast_shapes(*(np.shape(getattr(self, n)) for n in names))
 
     @property
     def period(self) -> Real:
