@@ -8,7 +8,7 @@ import pytest
 
 from pamdyn import ModelValidityWarning, NondimensionalOscillator, PAMSystem
 from pamdyn.floquet import floquet_analysis
-from pamdyn.response import MMSCurve, frequency_grid, frequency_response
+from pamdyn.response import MMSResponseCurve, frequency_grid, frequency_response
 from pamdyn.steady import periodic_steady_state
 
 mpl.use("Agg")
@@ -120,7 +120,7 @@ def test_bad_inputs_raise():
     with pytest.raises(ValueError, match="amplitude"):
         frequency_response(amplitude=-1.0)
     with pytest.raises(ValueError, match="amplitude_mm"):
-        MMSCurve(label="x", frequency_hz=[1.0, 2.0], amplitude_mm=[1.0])
+        MMSResponseCurve(label="x", frequency_hz=[1.0, 2.0], amplitude_mm=[1.0])
 
 
 @pytest.mark.parametrize("quantity", ["amplitude", "mean", "peak_to_peak"])

@@ -53,7 +53,7 @@ from pamdyn.system import NondimensionalDamping, PAMSystem
 __all__ = [
     "CHART_PARAMETERS",
     "CaseStability",
-    "MMSCurve",
+    "MMSTransitionCurve",
     "SafeOperatingMap",
     "StabilityChart",
     "paper_case_stability",
@@ -99,7 +99,7 @@ _TABLE2_CASES: tuple[tuple[int, float, float, float, float], ...] = (
 
 # ------------------------------------------------------------------------ records
 @dataclass(frozen=True, slots=True, kw_only=True)
-class MMSCurve:
+class MMSTransitionCurve:
     r"""A multiple-scales transition curve in the chart's coordinates.
 
     Attributes
@@ -139,7 +139,7 @@ class StabilityChart:
         The base system (the swept fields replaced at each point).
     fixed : tuple of (str, float)
         The parameters held fixed, in SI units.
-    mms_curves : tuple of MMSCurve
+    mms_curves : tuple of MMSTransitionCurve
         Multiple-scales transition curves for the overlay (empty when neither
         axis is a frequency or `pamdyn.mms` is not available).
     notes : tuple of str
@@ -153,7 +153,7 @@ class StabilityChart:
     floquet: FloquetResult
     system: PAMSystem
     fixed: tuple[tuple[str, float], ...]
-    mms_curves: tuple[MMSCurve, ...] = field(default=())
+    mms_curves: tuple[MMSTransitionCurve, ...] = field(default=())
     notes: tuple[str, ...] = field(default=())
 
     # ---------------------------------------------------------------- views
@@ -308,7 +308,7 @@ def _mms_curves(
     eps: float | None,
     notes: list[str],
     orders: Sequence[int],
-) -> tuple[MMSCurve, ...]:
+) -> tuple[MMSTransitionCurve, ...]:
     """Transition curves of `pamdyn.mms` along the non-frequency axis, in chart units."""
     try:
         from pamdyn.mms import transition_frequencies
@@ -331,7 +331,7 @@ def _mms_curves(
             for resonance in ("principal", "simple"):
                 lo, hi = transition_frequencies(osc, resonance=resonance, order=order)
                 curves.append(
-                    MMSCurve(
+                    MMSTransitionCurve(
                         resonance=resonance,
                         order=int(order),
                         parameter=np.broadcast_to(other, np.shape(lo)).copy(),
@@ -460,7 +460,7 @@ def stability_chart(
         osc = _grid_oscillator(sys_, grid, eps=eps)
     _collect(notes, caught)
     result = floquet_analysis(osc, rtol=rtol, method=method)
-    curves: tuple[MMSCurve, ...] = ()
+    curves: tuple[MMSTransitionCurve, ...] = ()
     if mms_orders:
         if x_name in _FREQUENCY_AXES:
             curves = _mms_curves(sys_, x_name, y_name, yv, base, eps, notes, mms_orders)

@@ -36,7 +36,7 @@ __all__ = [
     "DEFAULT_RATIO_RANGE",
     "FrequencyResponse",
     "MMSBand",
-    "MMSCurve",
+    "MMSResponseCurve",
     "frequency_grid",
     "frequency_response",
 ]
@@ -49,7 +49,7 @@ DEFAULT_RATIO_RANGE = (0.2, 4.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
-class MMSCurve:
+class MMSResponseCurve:
     """A curve to overlay on a frequency response (e.g. multiple scales), in Hz and mm.
 
     Attributes
@@ -124,7 +124,7 @@ class FrequencyResponse:
         :math:`P_m` and :math:`P_0` in Pa.
     omega0 : float
         :math:`\omega_0` in rad/s.
-    mms_curves : tuple of MMSCurve
+    mms_curves : tuple of MMSResponseCurve
         Multiple-scales curves for overlay (empty if `pamdyn.mms` is absent).
     mms_bands : tuple of MMSBand
         Multiple-scales unstable bands (transition frequencies).
@@ -147,7 +147,7 @@ class FrequencyResponse:
     pressure_mean: float
     pressure_amplitude: float
     omega0: float
-    mms_curves: tuple[MMSCurve, ...] = field(default=())
+    mms_curves: tuple[MMSResponseCurve, ...] = field(default=())
     mms_bands: tuple[MMSBand, ...] = field(default=())
     notes: tuple[str, ...] = field(default=())
     band_tol: float = 1e-9
@@ -319,14 +319,14 @@ def _bands(
 
 def _mms_overlays(
     base: NondimensionalOscillator, W: _FloatArray
-) -> tuple[tuple[MMSCurve, ...], tuple[MMSBand, ...], tuple[str, ...]]:
+) -> tuple[tuple[MMSResponseCurve, ...], tuple[MMSBand, ...], tuple[str, ...]]:
     """MMS curves near Omega = 1 and 2 and MMS tongues, if `pamdyn.mms` is available."""
     if importlib.util.find_spec("pamdyn.mms") is None:
         return (), (), ("pamdyn.mms is not available: no multiple-scales overlay.",)
     from pamdyn import mms
 
     to_hz = float(np.asarray(base.omega0)) / (2.0 * np.pi)
-    curves: list[MMSCurve] = []
+    curves: list[MMSResponseCurve] = []
     bands: list[MMSBand] = []
     notes: list[str] = []
     limit = float(getattr(mms, "DETUNING_LIMIT", 0.1))
@@ -336,7 +336,7 @@ def _mms_overlays(
         if near1.size and hasattr(mms, "frequency_response_mms"):
             fr = mms.frequency_response_mms(base, Omega=near1)
             curves.append(
-                MMSCurve(
+                MMSResponseCurve(
                     label="MMS, first order (Omega ~ 1)",
                     frequency_hz=np.asarray(fr.frequency_hz, dtype=np.float64).reshape(-1),
                     amplitude_mm=np.asarray(fr.amplitude_mm, dtype=np.float64).reshape(-1),
@@ -348,7 +348,7 @@ def _mms_overlays(
         if near2.size and hasattr(mms, "fixed_points"):
             fp = mms.fixed_points(replace(base, Omega=near2), "principal")
             curves.append(
-                MMSCurve(
+                MMSResponseCurve(
                     label="MMS, first order (Omega ~ 2, trivial state)",
                     frequency_hz=np.asarray(fp.frequency_hz, dtype=np.float64).reshape(-1),
                     mean_mm=np.asarray(fp.mean_mm, dtype=np.float64).reshape(-1),
@@ -478,7 +478,7 @@ def frequency_response(
     else:
         bands = np.zeros((0, 2))
         notes.append("stability not checked: no unstable bands.")
-    curves: tuple[MMSCurve, ...] = ()
+    curves: tuple[MMSResponseCurve, ...] = ()
     mms_bands: tuple[MMSBand, ...] = ()
     if mms:
         try:

@@ -3,7 +3,7 @@
 `plot_frequency_response` draws a `pamdyn.response.FrequencyResponse` in Hz and
 mm; called without a result it computes the Table 1 curve of [1]_ first, so
 the whole figure is one call.  Extra curves (for example multiple-scales
-curves computed elsewhere) are overlaid from `MMSCurve` records or plain
+curves computed elsewhere) are overlaid from `MMSResponseCurve` records or plain
 ``(frequency_hz, values_mm)`` pairs.
 
 References
@@ -21,7 +21,7 @@ import numpy as np
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
 
-    from pamdyn.response import FrequencyResponse, MMSCurve
+    from pamdyn.response import FrequencyResponse, MMSResponseCurve
     from pamdyn.steady import SteadyState
 
 __all__ = ["plot_frequency_response", "plot_steady_orbit"]
@@ -43,7 +43,7 @@ def _axes(ax: Axes | None) -> Axes:
 
 
 def _extra_curves(
-    curves: Sequence[MMSCurve] | Mapping[str, tuple[Any, Any]] | None, quantity: str
+    curves: Sequence[MMSResponseCurve] | Mapping[str, tuple[Any, Any]] | None, quantity: str
 ) -> list[tuple[str, np.ndarray, np.ndarray]]:
     """Normalise overlay input to (label, frequency_hz, values of `quantity` in mm)."""
     out: list[tuple[str, np.ndarray, np.ndarray]] = []
@@ -78,7 +78,7 @@ def plot_frequency_response(
     ax: Axes | None = None,
     quantity: str = "amplitude",
     mms: bool = True,
-    overlays: Sequence[MMSCurve] | Mapping[str, tuple[Any, Any]] | None = None,
+    overlays: Sequence[MMSResponseCurve] | Mapping[str, tuple[Any, Any]] | None = None,
     show_bands: bool = True,
     show_limits: bool = True,
     log: bool | None = None,
@@ -98,7 +98,7 @@ def plot_frequency_response(
         What to draw against frequency (default the amplitude (max - min)/2).
     mms : bool, optional
         Overlay the response's own multiple-scales curves and tongues (default).
-    overlays : sequence of MMSCurve, or mapping label -> (frequency_hz, values_mm), optional
+    overlays : sequence of MMSResponseCurve, or mapping label -> (frequency_hz, values_mm)
         Further curves to overlay (for a mapping, the values are of `quantity`).
     show_bands : bool, optional
         Shade the unstable bands (Floquet) and mark the MMS tongue edges.
