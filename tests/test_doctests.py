@@ -30,3 +30,9 @@ def test_import_pamdyn_loads_no_heavy_dependency():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
+
+
+def test_every_public_name_resolves():
+    # __all__ is the contract of the package: each name must be importable.
+    missing = [name for name in pamdyn.__all__ if not hasattr(pamdyn, name)]
+    assert missing == []

@@ -2,9 +2,16 @@
 
 The model of Kalita & Dwivedy (Eqs. 1-7): a mass on a spring, a damper and a
 pneumatic artificial muscle whose force is quadratic in pressure, driven by a
-harmonic pressure.  The public names are listed in ``__all__``; importing the
-package loads only numpy (SciPy, SymPy, matplotlib and the rest load when used).
+harmonic pressure.  The public names are listed in ``__all__``.  The model
+records load eagerly (they need only numpy); the analyses load on first use, so
+``import pamdyn`` stays fast and SciPy, SymPy, numba, matplotlib and the rest
+load only when a function needs them.
 """
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
 
 from pamdyn._validate import ModelValidityWarning
 from pamdyn.muscle import QuadraticPressureMuscle
@@ -19,21 +26,136 @@ from pamdyn.system import (
     ViscousDamping,
 )
 
+if TYPE_CHECKING:  # pragma: no cover - names for static analysis only
+    from pamdyn.calibration import MuscleFit, fit_muscle, fit_muscle_csv, propagate_uncertainty
+    from pamdyn.charts import (
+        StabilityChart,
+        paper_case_stability,
+        safe_operating_map,
+        stability_chart,
+    )
+    from pamdyn.config import Case, CaseError, load_case
+    from pamdyn.floquet import FloquetResult, floquet_analysis, monodromy
+    from pamdyn.metrics import Window, response_measures
+    from pamdyn.mms import (
+        MMSResponse,
+        derive,
+        fixed_points,
+        frequency_response_mms,
+        mms_response,
+        transition_frequencies,
+    )
+    from pamdyn.paper import load_paper, reproduce_table2
+    from pamdyn.reproduce import run_reproduction
+    from pamdyn.response import FrequencyResponse, frequency_response
+    from pamdyn.steady import SteadyState, periodic_steady_state, steady_state_physical
+    from pamdyn.sweep import Grid, PointList, Sample, open_sweep, run_sweep, sweep_sensitivity
+
 __version__ = "0.1.0"
+
+#: Public names of the analysis layers, by the module that defines them.
+_LAZY: dict[str, str] = {
+    "MuscleFit": "pamdyn.calibration",
+    "fit_muscle": "pamdyn.calibration",
+    "fit_muscle_csv": "pamdyn.calibration",
+    "propagate_uncertainty": "pamdyn.calibration",
+    "StabilityChart": "pamdyn.charts",
+    "paper_case_stability": "pamdyn.charts",
+    "safe_operating_map": "pamdyn.charts",
+    "stability_chart": "pamdyn.charts",
+    "Case": "pamdyn.config",
+    "CaseError": "pamdyn.config",
+    "load_case": "pamdyn.config",
+    "FloquetResult": "pamdyn.floquet",
+    "floquet_analysis": "pamdyn.floquet",
+    "monodromy": "pamdyn.floquet",
+    "Window": "pamdyn.metrics",
+    "response_measures": "pamdyn.metrics",
+    "MMSResponse": "pamdyn.mms",
+    "derive": "pamdyn.mms",
+    "fixed_points": "pamdyn.mms",
+    "frequency_response_mms": "pamdyn.mms",
+    "mms_response": "pamdyn.mms",
+    "transition_frequencies": "pamdyn.mms",
+    "load_paper": "pamdyn.paper",
+    "reproduce_table2": "pamdyn.paper",
+    "run_reproduction": "pamdyn.reproduce",
+    "FrequencyResponse": "pamdyn.response",
+    "frequency_response": "pamdyn.response",
+    "SteadyState": "pamdyn.steady",
+    "periodic_steady_state": "pamdyn.steady",
+    "steady_state_physical": "pamdyn.steady",
+    "Grid": "pamdyn.sweep",
+    "PointList": "pamdyn.sweep",
+    "Sample": "pamdyn.sweep",
+    "open_sweep": "pamdyn.sweep",
+    "run_sweep": "pamdyn.sweep",
+    "sweep_sensitivity": "pamdyn.sweep",
+}
 
 __all__ = [
     "SMALLNESS_LIMIT",
     "STANDARD_GRAVITY",
+    "Case",
+    "CaseError",
     "DimensionalEquation",
+    "FloquetResult",
+    "FrequencyResponse",
+    "Grid",
     "HarmonicPressure",
+    "MMSResponse",
     "ModelValidityWarning",
+    "MuscleFit",
     "NondimensionalDamping",
     "NondimensionalOscillator",
     "PAMSystem",
+    "PointList",
     "QuadraticPressureMuscle",
+    "Sample",
+    "StabilityChart",
+    "SteadyState",
     "TimeResponse",
     "ViscousDamping",
+    "Window",
     "__version__",
+    "derive",
+    "fit_muscle",
+    "fit_muscle_csv",
+    "fixed_points",
+    "floquet_analysis",
+    "frequency_response",
+    "frequency_response_mms",
+    "load_case",
+    "load_paper",
+    "mms_response",
+    "monodromy",
+    "open_sweep",
+    "paper_case_stability",
+    "periodic_steady_state",
+    "propagate_uncertainty",
+    "reproduce_table2",
+    "response_measures",
+    "run_reproduction",
+    "run_sweep",
+    "safe_operating_map",
     "simulate",
     "simulate_physical",
+    "stability_chart",
+    "steady_state_physical",
+    "sweep_sensitivity",
+    "transition_frequencies",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """Load an analysis-layer name on first access (PEP 562)."""
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'pamdyn' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
