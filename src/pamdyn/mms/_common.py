@@ -50,6 +50,15 @@ __all__ = [
 ]
 
 FloatArray: TypeAlias = NDArray[np.float64]
+#: The slow-flow matrix :math:`(m_{11}, m_{12}, m_{21}, m_{22})` of one resonance
+#: (per :math:`T_1`), as returned by ``matrix`` of `pamdyn.mms.simple` and
+#: `pamdyn.mms.principal`.
+SlowFlowMatrix: TypeAlias = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
+#: :math:`P, Q, R` and their τ-derivatives with :math:`x_0 + \varepsilon x_1 = Pp + Qq + R`,
+#: as returned by ``basis`` of `pamdyn.mms.simple` and `pamdyn.mms.principal`.
+ResponseBasis: TypeAlias = tuple[
+    FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray
+]
 
 #: The two resonances: ``"simple"`` (:math:`\Omega = 1 + \varepsilon\sigma`,
 #: Eqs. 9-11) and ``"principal"`` parametric (:math:`\Omega = 2 + \varepsilon\sigma`,
@@ -101,6 +110,25 @@ class EffectiveForcing:
 
     def __post_init__(self) -> None:
         _validate.choice("variant", self.variant, VARIANTS)
+
+
+def slow_flow_matrix(m11: object, m12: object, m21: object, m22: object) -> SlowFlowMatrix:
+    """Return the four slow-flow matrix entries as arrays (the ``matrix`` of a resonance)."""
+    return (np.asarray(m11), np.asarray(m12), np.asarray(m21), np.asarray(m22))
+
+
+def response_basis(
+    P: FloatArray, Q: FloatArray, R: FloatArray, dP: FloatArray, dQ: FloatArray, dR: FloatArray
+) -> ResponseBasis:
+    """Return the basis of a resonance as arrays, `R` and `dR` broadcast to the shape of `P`."""
+    return (
+        np.asarray(P),
+        np.asarray(Q),
+        np.asarray(R + 0.0 * P),
+        np.asarray(dP),
+        np.asarray(dQ),
+        np.asarray(dR + 0.0 * P),
+    )
 
 
 def check_resonance(resonance: str) -> str:

@@ -33,16 +33,21 @@ from __future__ import annotations
 
 import numpy as np
 
-from pamdyn.mms._common import FloatArray
+from pamdyn.mms import _common
+from pamdyn.mms._common import (
+    FloatArray,
+    ResponseBasis,
+    SlowFlowMatrix,
+    response_basis,
+    slow_flow_matrix,
+)
 
 __all__ = ["basis", "forcing", "matrix"]
 
-RATIO = 2
+RATIO = _common.RATIO["principal"]
 
 
-def matrix(
-    mu: FloatArray, p1: FloatArray, p2: FloatArray, sigma: FloatArray
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+def matrix(mu: FloatArray, p1: FloatArray, p2: FloatArray, sigma: FloatArray) -> SlowFlowMatrix:
     r"""Return the slow-flow matrix :math:`(m_{11}, m_{12}, m_{21}, m_{22})` (per :math:`T_1`).
 
     Cartesian form of Eqs. (12)-(13); `p2` does not enter at first order.
@@ -52,7 +57,7 @@ def matrix(
     m12 = -sigma / 2.0 + 0.0 * mu  # Eq. (13)
     m21 = sigma / 2.0 + 0.0 * mu  # Eq. (13)
     m22 = -mu - p1 / 4.0 + 0.0 * sigma  # Eq. (12)
-    return (np.asarray(m11), np.asarray(m12), np.asarray(m21), np.asarray(m22))
+    return slow_flow_matrix(m11, m12, m21, m22)
 
 
 def forcing(c1: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -70,7 +75,7 @@ def basis(
     c0: FloatArray,
     c1: FloatArray,
     c2: FloatArray,
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+) -> ResponseBasis:
     r"""Return :math:`P, Q, R` and their τ-derivatives with :math:`x_0+\varepsilon x_1 = Pp+Qq+R`.
 
     Eq. (14), corrected (:math:`\theta = \Omega\tau/2`):
@@ -93,11 +98,4 @@ def basis(
     dP = w * (-s + eps * (3.0 * p1 / 16.0 * c3t - 5.0 * p2 / 48.0 * s5t - 3.0 * p2 / 16.0 * s3t))
     dQ = w * (c + eps * (3.0 * p1 / 16.0 * s3t + 5.0 * p2 / 48.0 * c5t - 3.0 * p2 / 16.0 * c3t))
     dR = w * eps * (-2.0 * c1 / 3.0 * c2t + 4.0 * c2 / 15.0 * s4t)
-    return (
-        np.asarray(P),
-        np.asarray(Q),
-        np.asarray(R + 0.0 * P),
-        np.asarray(dP),
-        np.asarray(dQ),
-        np.asarray(dR + 0.0 * P),
-    )
+    return response_basis(P, Q, R, dP, dQ, dR)

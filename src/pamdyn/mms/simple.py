@@ -32,16 +32,21 @@ from __future__ import annotations
 
 import numpy as np
 
-from pamdyn.mms._common import FloatArray
+from pamdyn.mms import _common
+from pamdyn.mms._common import (
+    FloatArray,
+    ResponseBasis,
+    SlowFlowMatrix,
+    response_basis,
+    slow_flow_matrix,
+)
 
 __all__ = ["basis", "forcing", "matrix"]
 
-RATIO = 1
+RATIO = _common.RATIO["simple"]
 
 
-def matrix(
-    mu: FloatArray, p1: FloatArray, p2: FloatArray, sigma: FloatArray
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+def matrix(mu: FloatArray, p1: FloatArray, p2: FloatArray, sigma: FloatArray) -> SlowFlowMatrix:
     r"""Return the slow-flow matrix :math:`(m_{11}, m_{12}, m_{21}, m_{22})` (per :math:`T_1`).
 
     The Cartesian slow flow is :math:`(p, q)' = M(p, q) + b`, Eqs. (9)-(10)
@@ -52,7 +57,7 @@ def matrix(
     m12 = -(sigma + p2 / 4.0)  # Eq. (10), corrected: eps on the p2 term
     m21 = sigma - p2 / 4.0  # Eq. (10), corrected
     m22 = -mu + 0.0 * sigma  # Eq. (9)
-    return (np.asarray(m11), np.asarray(m12), np.asarray(m21), np.asarray(m22))
+    return slow_flow_matrix(m11, m12, m21, m22)
 
 
 def forcing(c1: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -69,7 +74,7 @@ def basis(
     c0: FloatArray,
     c1: FloatArray,
     c2: FloatArray,
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+) -> ResponseBasis:
     r"""Return :math:`P, Q, R` and their τ-derivatives with :math:`x_0+\varepsilon x_1 = Pp+Qq+R`.
 
     Eq. (11), corrected: :math:`P = \cos\theta + \varepsilon(\tfrac{p_1}{6}\sin 2\theta
@@ -90,11 +95,4 @@ def basis(
     dP = w * (-s + eps * (p1 / 3.0 * c2t - 3.0 * p2 / 16.0 * s3t))
     dQ = w * (c + eps * (p1 / 3.0 * s2t + 3.0 * p2 / 16.0 * c3t))
     dR = w * eps * (2.0 * c2 / 3.0 * s2t)
-    return (
-        np.asarray(P),
-        np.asarray(Q),
-        np.asarray(R + 0.0 * P),
-        np.asarray(dP),
-        np.asarray(dQ),
-        np.asarray(dR + 0.0 * P),
-    )
+    return response_basis(P, Q, R, dP, dQ, dR)
