@@ -25,6 +25,21 @@ def _pyplot() -> Any:
     return plt
 
 
+def _axes(ax: Any) -> Any:
+    """Return `ax`, or new axes on a constrained-layout figure if it is None."""
+    if ax is None:
+        _, ax = _pyplot().subplots(layout="constrained")
+    return ax
+
+
+def _finish_frequency_axes(ax: Any, ylabel: str) -> Any:
+    """Label a plot against excitation frequency (Hz), add the legend, return `ax`."""
+    ax.set_xlabel("excitation frequency [Hz]")
+    ax.set_ylabel(ylabel)
+    ax.legend(loc="best", fontsize="small")
+    return ax
+
+
 def _first(arr: np.ndarray) -> np.ndarray:
     """Return the first member of a family (the last axis is time)."""
     a = np.asarray(arr)
@@ -103,9 +118,7 @@ def plot_frequency_response_mms(
     -------
     Axes
     """
-    plt = _pyplot()
-    if ax is None:
-        _, ax = plt.subplots(layout="constrained")
+    ax = _axes(ax)
     f = np.asarray(response.frequency_hz).reshape(-1)
     a = np.asarray(response.amplitude_mm).reshape(-1)
     st = np.asarray(response.stable).reshape(-1)
@@ -115,10 +128,7 @@ def plot_frequency_response_mms(
     if not np.all(st):
         kw2 = dict(kw, ls="--", label="unstable")
         ax.plot(f, np.where(st, np.nan, a), **kw2)
-    ax.set_xlabel("excitation frequency [Hz]")
-    ax.set_ylabel("amplitude a [mm]")
-    ax.legend(loc="best", fontsize="small")
-    return ax
+    return _finish_frequency_axes(ax, "amplitude a [mm]")
 
 
 def plot_transition_curves(
@@ -152,9 +162,7 @@ def plot_transition_curves(
     -------
     Axes
     """
-    plt = _pyplot()
-    if ax is None:
-        _, ax = plt.subplots(layout="constrained")
+    ax = _axes(ax)
     osc = curves.oscillator
     if parameter is None:
         par = np.asarray(osc.eps) * np.asarray(osc.p1)
@@ -172,7 +180,4 @@ def plot_transition_curves(
     kw = {"color": "C3", "label": f"{curves.resonance}, order {curves.order}"}
     kw.update(style)
     ax.plot(xs, ys, **kw)
-    ax.set_xlabel("excitation frequency [Hz]")
-    ax.set_ylabel(parameter_label or "parameter")
-    ax.legend(loc="best", fontsize="small")
-    return ax
+    return _finish_frequency_axes(ax, parameter_label or "parameter")
