@@ -87,121 +87,125 @@ def _muscle_default(name: str) -> float:
     return float(getattr(QuadraticPressureMuscle.from_paper(), name))
 
 
+#: One row per parameter: name, SI units, `pamdyn.units` dimension, Table 1
+#: default (None: the alternative of another parameter), range, description and
+#: aliases (see `Parameter`).
+_PARAMETER_TABLE: tuple[tuple[str, str, str, float | None, Range, str, tuple[str, ...]], ...] = (
+    ("mass", "kg", "mass", 6.0, "positive", "moving mass m (Eq. 1)", ("m", "system.mass")),
+    (
+        "stiffness",
+        "N/m",
+        "stiffness",
+        12e3,
+        "nonnegative",
+        "spring stiffness k (Eq. 1)",
+        ("k", "system.stiffness"),
+    ),
+    (
+        "mu",
+        "1",
+        "dimensionless",
+        0.02,
+        "nonnegative",
+        "nondimensional damping mu (Eq. 6)",
+        ("system.mu",),
+    ),
+    (
+        "c",
+        "N*s/m",
+        "damping coefficient",
+        None,
+        "nonnegative",
+        "viscous damping coefficient c (Eq. 1), instead of mu",
+        ("damping_coefficient", "system.c"),
+    ),
+    (
+        "eps",
+        "1",
+        "dimensionless",
+        0.1,
+        "positive",
+        "bookkeeping parameter epsilon of Eq. (7)",
+        ("system.eps",),
+    ),
+    (
+        "gravity",
+        "m/s^2",
+        "acceleration",
+        STANDARD_GRAVITY,
+        "finite",
+        "gravity g along +x (Eq. 1)",
+        ("g", "system.gravity"),
+    ),
+    *(
+        (
+            name,
+            unit,
+            dim,
+            _muscle_default(name),
+            "positive" if name == "lmax" else "finite",
+            f"muscle constant {name} (Eq. 2)",
+            (f"muscle.{name}",),
+        )
+        for name, unit, dim in (
+            ("c1", "N", "force"),
+            ("c2", "N/Pa", "force per pressure"),
+            ("c3", "N/Pa^2", "force per pressure squared"),
+            ("d1", "N", "force"),
+            ("d2", "N/Pa", "force per pressure"),
+            ("lmax", "m", "length"),
+        )
+    ),
+    (
+        "Pm",
+        "Pa",
+        "pressure",
+        30e3,
+        "finite",
+        "mean gauge pressure Pm (Eq. 4)",
+        ("mean_pressure", "pressure.mean"),
+    ),
+    (
+        "P0",
+        "Pa",
+        "pressure",
+        7e3,
+        "nonnegative",
+        "pressure amplitude P0 (Eq. 4)",
+        ("pressure_amplitude", "pressure.amplitude"),
+    ),
+    (
+        "frequency_hz",
+        "Hz",
+        "frequency",
+        None,
+        "positive",
+        "excitation frequency (Eq. 4), in cycles per second, instead of frequency_ratio",
+        ("frequency", "pressure.frequency"),
+    ),
+    (
+        "frequency_ratio",
+        "1",
+        "dimensionless",
+        1.0,
+        "positive",
+        "frequency ratio Omega = excitation frequency / omega0 (Eq. 6)",
+        ("Omega", "pressure.frequency_ratio"),
+    ),
+)
+
 #: The parameters a sweep may vary, by canonical name (defaults: Table 1 of [1]_).
 PARAMETERS: dict[str, Parameter] = {
-    p.name: p
-    for p in (
-        Parameter(
-            name="mass",
-            units="kg",
-            dimension="mass",
-            default=6.0,
-            range="positive",
-            long_name="moving mass m (Eq. 1)",
-            aliases=("m", "system.mass"),
-        ),
-        Parameter(
-            name="stiffness",
-            units="N/m",
-            dimension="stiffness",
-            default=12e3,
-            range="nonnegative",
-            long_name="spring stiffness k (Eq. 1)",
-            aliases=("k", "system.stiffness"),
-        ),
-        Parameter(
-            name="mu",
-            units="1",
-            dimension="dimensionless",
-            default=0.02,
-            range="nonnegative",
-            long_name="nondimensional damping mu (Eq. 6)",
-            aliases=("system.mu",),
-        ),
-        Parameter(
-            name="c",
-            units="N*s/m",
-            dimension="damping coefficient",
-            default=None,
-            range="nonnegative",
-            long_name="viscous damping coefficient c (Eq. 1), instead of mu",
-            aliases=("damping_coefficient", "system.c"),
-        ),
-        Parameter(
-            name="eps",
-            units="1",
-            dimension="dimensionless",
-            default=0.1,
-            range="positive",
-            long_name="bookkeeping parameter epsilon of Eq. (7)",
-            aliases=("system.eps",),
-        ),
-        Parameter(
-            name="gravity",
-            units="m/s^2",
-            dimension="acceleration",
-            default=STANDARD_GRAVITY,
-            range="finite",
-            long_name="gravity g along +x (Eq. 1)",
-            aliases=("g", "system.gravity"),
-        ),
-        *(
-            Parameter(
-                name=name,
-                units=unit,
-                dimension=dim,
-                default=_muscle_default(name),
-                range="positive" if name == "lmax" else "finite",
-                long_name=f"muscle constant {name} (Eq. 2)",
-                aliases=(f"muscle.{name}",),
-            )
-            for name, unit, dim in (
-                ("c1", "N", "force"),
-                ("c2", "N/Pa", "force per pressure"),
-                ("c3", "N/Pa^2", "force per pressure squared"),
-                ("d1", "N", "force"),
-                ("d2", "N/Pa", "force per pressure"),
-                ("lmax", "m", "length"),
-            )
-        ),
-        Parameter(
-            name="Pm",
-            units="Pa",
-            dimension="pressure",
-            default=30e3,
-            range="finite",
-            long_name="mean gauge pressure Pm (Eq. 4)",
-            aliases=("mean_pressure", "pressure.mean"),
-        ),
-        Parameter(
-            name="P0",
-            units="Pa",
-            dimension="pressure",
-            default=7e3,
-            range="nonnegative",
-            long_name="pressure amplitude P0 (Eq. 4)",
-            aliases=("pressure_amplitude", "pressure.amplitude"),
-        ),
-        Parameter(
-            name="frequency_hz",
-            units="Hz",
-            dimension="frequency",
-            default=None,
-            range="positive",
-            long_name="excitation frequency (Eq. 4), in cycles per second, instead of "
-            "frequency_ratio",
-            aliases=("frequency", "pressure.frequency"),
-        ),
-        Parameter(
-            name="frequency_ratio",
-            units="1",
-            dimension="dimensionless",
-            default=1.0,
-            range="positive",
-            long_name="frequency ratio Omega = excitation frequency / omega0 (Eq. 6)",
-            aliases=("Omega", "pressure.frequency_ratio"),
-        ),
+    row[0]: Parameter(
+        name=row[0],
+        units=row[1],
+        dimension=row[2],
+        default=row[3],
+        range=row[4],
+        long_name=row[5],
+        aliases=row[6],
     )
+    for row in _PARAMETER_TABLE
 }
 
 #: Pairs of parameters of which a sweep may give (vary or fix) at most one; the
