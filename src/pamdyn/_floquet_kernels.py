@@ -33,22 +33,17 @@ import math
 import numba as nb
 import numpy as np
 
-#: Gauss-Legendre nodes of the sixth-order Magnus step (fractions of the step).
-_C1 = 0.5 - math.sqrt(15.0) / 10.0
-_C3 = 0.5 + math.sqrt(15.0) / 10.0
-_S15 = math.sqrt(15.0)
-_K1 = _S15 / 36.0
-_K2 = 1.0 / 180.0
-_K3 = 1.0 / 54.0
-_K4 = 1.0 / 2160.0
-_K5 = 1.0 / 18.0
-_K6 = 1.0 / 648.0
+from pamdyn.floquet import _CC, _K1, _K2, _K3, _K4, _K5, _K6, _NODES, _SC
 
-# Horner coefficients of C(d) = sum d^k/(2k)! (cos/cosh) and S(d) = sum d^k/(2k+1)!
-# (sinc/sinhc), k = 0..8: exact to rounding for |d| <= 0.25 (first neglected
-# term 0.25^9/18! < 1e-21).  pamdyn.floquet guarantees |d| <= 0.25 via the step size.
-_CC = tuple(1.0 / math.factorial(2 * k) for k in range(9))
-_SC = tuple(1.0 / math.factorial(2 * k + 1) for k in range(9))
+# The Magnus constants are those of the numpy twin, so both paths share them:
+# Gauss-Legendre nodes (fractions of the step), the coefficients K1..K6 of the
+# exponent and the Horner coefficients of C(d) = sum d^k/(2k)! (cos/cosh) and
+# S(d) = sum d^k/(2k+1)! (sinc/sinhc), k = 0..8: exact to rounding for |d| <= 0.25
+# (first neglected term 0.25^9/18! < 1e-21).  pamdyn.floquet guarantees
+# |d| <= 0.25 via the step size.  Numba freezes them into the cached machine
+# code, and its cache does not see edits to pamdyn.floquet: after changing them
+# there, delete this module's __pycache__ entries.
+_C1, _, _C3 = _NODES
 
 
 @nb.njit(inline="always", cache=True, fastmath={"contract"}, error_model="numpy")
@@ -89,6 +84,75 @@ def _step(
     return C + S * a, S * b, S * c, C - S * a
 
 
+@nb.njit(inline="always", cache=True, fastmath={"contract"}, error_model="numpy")
+def _chunk_map(
+    w0: np.ndarray,
+    b1: np.ndarray,
+    b2: np.ndarray,
+    Omega: np.ndarray,
+    nsteps: np.ndarray,
+    order: np.ndarray,
+    lo: int,
+    hi: int,
+    half: bool,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover - compiled
+    r"""Return the entries (h11, h12, h21, h22) of the step product of one chunk.
+
+    Points ``order[lo:hi]`` share the step count ``N``.  With `half`, the map
+    over half a period of the even-shifted coefficient :math:`w_0 + \beta_1\cos t
+    - \beta_2\cos 2t`; otherwise over the full period of :math:`w_0 + \beta_1\sin t
+    + \beta_2\cos 2t` (:math:`t = \Omega\tau`).
+    """
+    m = hi - lo
+    N = nsteps[order[lo]]
+    span = math.pi if half else 2.0 * math.pi
+    # Sign of the cos 2t term: the quarter-period shift flips it (exact in IEEE).
+    sgn = -1.0 if half else 1.0
+    lw0 = np.empty(m)
+    lb1 = np.empty(m)
+    lb2 = np.empty(m)
+    hs = np.empty(m)
+    for k in range(m):
+        i = order[lo + k]
+        lw0[k] = w0[i]
+        lb1[k] = b1[i]
+        lb2[k] = b2[i]
+        hs[k] = span / (Omega[i] * N)
+    h11 = np.ones(m)
+    h12 = np.zeros(m)
+    h21 = np.zeros(m)
+    h22 = np.ones(m)
+    for j in range(N):
+        t1 = span * (j + _C1) / N
+        t2 = span * (j + 0.5) / N
+        t3 = span * (j + _C3) / N
+        if half:
+            a1 = math.cos(t1)
+            a2 = math.cos(t2)
+            a3 = math.cos(t3)
+        else:
+            a1 = math.sin(t1)
+            a2 = math.sin(t2)
+            a3 = math.sin(t3)
+        c1 = sgn * math.cos(2.0 * t1)
+        c2 = sgn * math.cos(2.0 * t2)
+        c3 = sgn * math.cos(2.0 * t3)
+        for k in range(m):
+            w1 = lw0[k] + lb1[k] * a1 + lb2[k] * c1
+            w2 = lw0[k] + lb1[k] * a2 + lb2[k] * c2
+            w3 = lw0[k] + lb1[k] * a3 + lb2[k] * c3
+            e11, e12, e21, e22 = _step(w1, w2, w3, hs[k])
+            x11 = e11 * h11[k] + e12 * h21[k]
+            x12 = e11 * h12[k] + e12 * h22[k]
+            x21 = e21 * h11[k] + e22 * h21[k]
+            x22 = e21 * h12[k] + e22 * h22[k]
+            h11[k] = x11
+            h12[k] = x12
+            h21[k] = x21
+            h22[k] = x22
+    return h11, h12, h21, h22
+
+
 @nb.njit(parallel=True, cache=True, fastmath={"contract"}, error_model="numpy")
 def half_period_products(
     w0: np.ndarray,
@@ -109,51 +173,11 @@ def half_period_products(
     n = w0.size
     P = np.empty(n)
     Q = np.empty(n)
-    nchunks = starts.size - 1
-    for ci in nb.prange(nchunks):
+    for ci in nb.prange(starts.size - 1):
         lo = starts[ci]
         hi = starts[ci + 1]
-        m = hi - lo
-        N = nsteps[order[lo]]
-        lw0 = np.empty(m)
-        lb1 = np.empty(m)
-        lb2 = np.empty(m)
-        for k in range(m):
-            i = order[lo + k]
-            lw0[k] = w0[i]
-            lb1[k] = b1[i]
-            lb2[k] = b2[i]
-        h11 = np.ones(m)
-        h12 = np.zeros(m)
-        h21 = np.zeros(m)
-        h22 = np.ones(m)
-        hs = np.empty(m)
-        for k in range(m):
-            hs[k] = math.pi / (Omega[order[lo + k]] * N)
-        for j in range(N):
-            t1 = math.pi * (j + _C1) / N
-            t2 = math.pi * (j + 0.5) / N
-            t3 = math.pi * (j + _C3) / N
-            ca1 = math.cos(t1)
-            ca2 = math.cos(t2)
-            ca3 = math.cos(t3)
-            cb1 = math.cos(2.0 * t1)
-            cb2 = math.cos(2.0 * t2)
-            cb3 = math.cos(2.0 * t3)
-            for k in range(m):
-                w1 = lw0[k] + lb1[k] * ca1 - lb2[k] * cb1
-                w2 = lw0[k] + lb1[k] * ca2 - lb2[k] * cb2
-                w3 = lw0[k] + lb1[k] * ca3 - lb2[k] * cb3
-                e11, e12, e21, e22 = _step(w1, w2, w3, hs[k])
-                x11 = e11 * h11[k] + e12 * h21[k]
-                x12 = e11 * h12[k] + e12 * h22[k]
-                x21 = e21 * h11[k] + e22 * h21[k]
-                x22 = e21 * h12[k] + e22 * h22[k]
-                h11[k] = x11
-                h12[k] = x12
-                h21[k] = x21
-                h22[k] = x22
-        for k in range(m):
+        h11, h12, h21, h22 = _chunk_map(w0, b1, b2, Omega, nsteps, order, lo, hi, True)
+        for k in range(hi - lo):
             P[order[lo + k]] = h11[k] * h22[k]
             Q[order[lo + k]] = h12[k] * h21[k]
     return P, Q
@@ -172,55 +196,16 @@ def full_period_monodromy(
     """Return the (n, 4) entries (m11, m12, m21, m22) of the monodromy over [0, T]."""
     n = w0.size
     out = np.empty((n, 4))
-    nchunks = starts.size - 1
-    for ci in nb.prange(nchunks):
+    for ci in nb.prange(starts.size - 1):
         lo = starts[ci]
         hi = starts[ci + 1]
-        m = hi - lo
-        N = nsteps[order[lo]]
-        lw0 = np.empty(m)
-        lb1 = np.empty(m)
-        lb2 = np.empty(m)
-        for k in range(m):
+        h11, h12, h21, h22 = _chunk_map(w0, b1, b2, Omega, nsteps, order, lo, hi, False)
+        for k in range(hi - lo):
             i = order[lo + k]
-            lw0[k] = w0[i]
-            lb1[k] = b1[i]
-            lb2[k] = b2[i]
-        h11 = np.ones(m)
-        h12 = np.zeros(m)
-        h21 = np.zeros(m)
-        h22 = np.ones(m)
-        hs = np.empty(m)
-        for k in range(m):
-            hs[k] = 2.0 * math.pi / (Omega[order[lo + k]] * N)
-        for j in range(N):
-            t1 = 2.0 * math.pi * (j + _C1) / N
-            t2 = 2.0 * math.pi * (j + 0.5) / N
-            t3 = 2.0 * math.pi * (j + _C3) / N
-            sa1 = math.sin(t1)
-            sa2 = math.sin(t2)
-            sa3 = math.sin(t3)
-            cb1 = math.cos(2.0 * t1)
-            cb2 = math.cos(2.0 * t2)
-            cb3 = math.cos(2.0 * t3)
-            for k in range(m):
-                w1 = lw0[k] + lb1[k] * sa1 + lb2[k] * cb1
-                w2 = lw0[k] + lb1[k] * sa2 + lb2[k] * cb2
-                w3 = lw0[k] + lb1[k] * sa3 + lb2[k] * cb3
-                e11, e12, e21, e22 = _step(w1, w2, w3, hs[k])
-                x11 = e11 * h11[k] + e12 * h21[k]
-                x12 = e11 * h12[k] + e12 * h22[k]
-                x21 = e21 * h11[k] + e22 * h21[k]
-                x22 = e21 * h12[k] + e22 * h22[k]
-                h11[k] = x11
-                h12[k] = x12
-                h21[k] = x21
-                h22[k] = x22
-        for k in range(m):
-            out[order[lo + k], 0] = h11[k]
-            out[order[lo + k], 1] = h12[k]
-            out[order[lo + k], 2] = h21[k]
-            out[order[lo + k], 3] = h22[k]
+            out[i, 0] = h11[k]
+            out[i, 1] = h12[k]
+            out[i, 2] = h21[k]
+            out[i, 3] = h22[k]
     return out
 
 
