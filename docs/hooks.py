@@ -47,7 +47,9 @@ def _run_page(docs_dir: pathlib.Path, page: str) -> list[tuple[str, list[str], l
     with tempfile.TemporaryDirectory() as tmp:
         os.chdir(tmp)
         try:
-            for n, m in enumerate(b for b in FENCE.finditer(source) if b["info"].strip() == "python"):
+            for n, m in enumerate(
+                b for b in FENCE.finditer(source) if b["info"].strip() == "python"
+            ):
                 buf = io.StringIO()
                 start = time.perf_counter()
                 with (
@@ -56,7 +58,7 @@ def _run_page(docs_dir: pathlib.Path, page: str) -> list[tuple[str, list[str], l
                     warnings.catch_warnings(),
                 ):
                     warnings.simplefilter("always")
-                    warnings.showwarning = lambda msg, cat, *a, **k: print(  # noqa: ARG005
+                    warnings.showwarning = lambda msg, cat, *a, **k: print(
                         f"{cat.__name__}: {msg}"
                     )
                     try:
