@@ -36,6 +36,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import typing
 import warnings
 from dataclasses import dataclass
 from typing import Any, Literal, TypeAlias
@@ -45,6 +46,9 @@ from numpy.typing import NDArray
 
 from pamdyn import _validate
 from pamdyn._validate import ModelValidityWarning
+from pamdyn.mms import _common as _mms_common
+from pamdyn.mms._common import RESONANCES as RESONANCES
+from pamdyn.mms._common import Resonance as Resonance
 from pamdyn.oscillator import NondimensionalOscillator
 from pamdyn.pressure import HarmonicPressure
 from pamdyn.system import NondimensionalDamping, PAMSystem
@@ -81,12 +85,9 @@ __all__ = [
 
 _FloatArray: TypeAlias = NDArray[np.float64]
 
-#: The two resonance conditions of Table 2.
-Resonance: TypeAlias = Literal["simple", "principal"]
-RESONANCES: tuple[Resonance, ...] = ("simple", "principal")
-#: The nominal frequency ratio of each resonance: Ω = 1 + εσ (Eqs. 9-11) and
-#: Ω = 2 + εσ (Eqs. 12-14).
-NOMINAL_OMEGA: dict[str, float] = {"simple": 1.0, "principal": 2.0}
+#: The nominal frequency ratio of each resonance of Table 2: Ω = 1 + εσ (Eqs. 9-11)
+#: and Ω = 2 + εσ (Eqs. 12-14); the same centres as the multiple-scales analysis.
+NOMINAL_OMEGA: dict[str, float] = _mms_common.CENTRE
 
 Damping: TypeAlias = Literal["2*eps*mu", "2*mu"]
 Initial: TypeAlias = Literal["equilibrium", "rest"]
@@ -103,13 +104,13 @@ MEASURES: dict[str, str] = {
     "mean-minus-min": "time average - min over [0, T]",
     "max-deviation": "max |x - eps f1| over [0, T]",
 }
-MEASURE_KEYS: tuple[Measure, ...] = (
-    "half-range",
-    "half-range-last-period",
-    "max-minus-mean",
-    "mean-minus-min",
-    "max-deviation",
-)
+MEASURE_KEYS: tuple[Measure, ...] = typing.get_args(Measure)
+
+# The allowed values of each reading, in the order of their Literal types.
+_INITIALS: tuple[Initial, ...] = typing.get_args(Initial)
+_DAMPINGS: tuple[Damping, ...] = typing.get_args(Damping)
+_F2_SIGNS: tuple[F2Sign, ...] = typing.get_args(F2Sign)
+_FORCINGS: tuple[Forcing, ...] = typing.get_args(Forcing)
 
 
 # ============================================================== the paper as data
@@ -208,12 +209,12 @@ class PaperCase:
 
     def reported_mean(self, resonance: Resonance) -> float:
         """Return the printed mean in m for `resonance` ("simple" or "principal")."""
-        _validate.choice("resonance", resonance, RESONANCES)
+        _mms_common.check_resonance(resonance)
         return self.simple_mean if resonance == "simple" else self.principal_mean
 
     def reported_amplitude(self, resonance: Resonance) -> float:
         """Return the printed amplitude in m for `resonance` ("simple" or "principal")."""
-        _validate.choice("resonance", resonance, RESONANCES)
+        _mms_common.check_resonance(resonance)
         return self.simple_amplitude if resonance == "simple" else self.principal_amplitude
 
     @property
@@ -396,7 +397,7 @@ def case_pressure(
     HarmonicPressure
         :math:`P_m + P_0\sin\bar\Omega t` with :math:`\bar\Omega = \Omega\omega_0`.
     """
-    _validate.choice("resonance", resonance, RESONANCES)
+    _mms_common.check_resonance(resonance)
     system = case_system(case)
     eps = load_paper().table1.si("eps")
     ratio = NOMINAL_OMEGA[resonance] + eps * float(_validate.finite("sigma", sigma))
@@ -433,8 +434,8 @@ def case_oscillator(
     NondimensionalOscillator
         The coefficients of Eq. (7) with the scales ω0 [rad/s] and L = 1 m.
     """
-    _validate.choice("damping", damping, ("2*eps*mu", "2*mu"))
-    _validate.choice("f2_sign", f2_sign, ("derived", "flipped"))
+    _validate.choice("damping", damping, _DAMPINGS)
+    _validate.choice("f2_sign", f2_sign, _F2_SIGNS)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ModelValidityWarning)
         osc = NondimensionalOscillator.from_system(
@@ -487,10 +488,10 @@ class TransientDefinition:
     measure: Measure = "half-range"
 
     def __post_init__(self) -> None:
-        _validate.choice("initial", self.initial, ("equilibrium", "rest"))
-        _validate.choice("damping", self.damping, ("2*eps*mu", "2*mu"))
-        _validate.choice("f2_sign", self.f2_sign, ("derived", "flipped"))
-        _validate.choice("forcing", self.forcing, ("eq7", "uncoupled"))
+        _validate.choice("initial", self.initial, _INITIALS)
+        _validate.choice("damping", self.damping, _DAMPINGS)
+        _validate.choice("f2_sign", self.f2_sign, _F2_SIGNS)
+        _validate.choice("forcing", self.forcing, _FORCINGS)
         _validate.choice("measure", self.measure, tuple(MEASURES))
         object.__setattr__(self, "sigma", float(_validate.finite("sigma", self.sigma)))
         object.__setattr__(
@@ -543,7 +544,7 @@ PRINCIPAL_DEFINITION = TransientDefinition(
 
 def paper_definition(resonance: Resonance) -> TransientDefinition:
     """Return `SIMPLE_DEFINITION` or `PRINCIPAL_DEFINITION`."""
-    _validate.choice("resonance", resonance, RESONANCES)
+    _mms_common.check_resonance(resonance)
     return SIMPLE_DEFINITION if resonance == "simple" else PRINCIPAL_DEFINITION
 
 
@@ -700,10 +701,10 @@ class DefinitionScore:
 
 def definition_grid(
     *,
-    initials: tuple[Initial, ...] = ("equilibrium", "rest"),
-    dampings: tuple[Damping, ...] = ("2*eps*mu", "2*mu"),
-    f2_signs: tuple[F2Sign, ...] = ("derived", "flipped"),
-    forcings: tuple[Forcing, ...] = ("eq7", "uncoupled"),
+    initials: tuple[Initial, ...] = _INITIALS,
+    dampings: tuple[Damping, ...] = _DAMPINGS,
+    f2_signs: tuple[F2Sign, ...] = _F2_SIGNS,
+    forcings: tuple[Forcing, ...] = _FORCINGS,
     sigmas: tuple[float, ...] = (0.0,),
     window_ends: tuple[float, ...] = tuple(np.arange(2.0, 60.01, 0.25).tolist()),
     measures: tuple[Measure, ...] = MEASURE_KEYS,
@@ -759,7 +760,7 @@ def search_definitions(
     tuple of DefinitionScore
         Sorted by `DefinitionScore.score`, best first.
     """
-    _validate.choice("resonance", resonance, RESONANCES)
+    _mms_common.check_resonance(resonance)
     cs = load_paper().cases if cases is None else cases
     numbers = tuple(c.number for c in cs)
     fit_idx = [numbers.index(n) for n in fit_cases if n in numbers]
@@ -1105,7 +1106,7 @@ def reproduce_table2(
     ValueError
         If `long_periods` < 2 * `long_window`.
     """
-    _validate.choice("resonance", resonance, RESONANCES)
+    _mms_common.check_resonance(resonance)
     if long_window < 1 or long_periods < 2 * long_window:
         raise ValueError(
             f"`long_periods` must be >= 2*long_window = {2 * long_window} (and long_window "

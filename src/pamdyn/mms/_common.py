@@ -67,7 +67,7 @@ Resonance: TypeAlias = Literal["simple", "principal"]
 #: The two treatments of the static offset (see the module docstring).
 Variant: TypeAlias = Literal["paper", "offset"]
 
-RESONANCES: tuple[str, ...] = ("simple", "principal")
+RESONANCES: tuple[Resonance, ...] = ("simple", "principal")
 VARIANTS: tuple[str, ...] = ("paper", "offset")
 
 #: Centre :math:`\Omega_r` of each resonance and the ratio n of the response
