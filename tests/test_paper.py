@@ -36,6 +36,23 @@ def test_table2_data_matches_an_independent_transcription(number: int) -> None:
         assert case.reported_amplitude(res) == pytest.approx(amp * 1e-3)
 
 
+def test_the_data_file_holds_exactly_the_transcribed_cases() -> None:
+    # the parametrised test above would not notice an extra or renumbered case
+    assert [case.number for case in DATA.cases] == sorted(TABLE2)
+
+
+def test_charts_default_cases_are_the_package_data() -> None:
+    # the default cases of pamdyn.charts must be the package data (it once kept its own copy)
+    from pamdyn.charts import paper_case_stability
+
+    table = paper_case_stability(frequency_ratios=(1.0,))
+    assert table.labels == tuple(f"case {case.number}" for case in DATA.cases)
+    np.testing.assert_array_equal(table.stiffness, [case.stiffness for case in DATA.cases])
+    np.testing.assert_array_equal(table.amplitude, [case.P0 for case in DATA.cases])
+    np.testing.assert_array_equal(table.mean, [case.Pm for case in DATA.cases])
+    np.testing.assert_array_equal(table.mu, [case.mu for case in DATA.cases])
+
+
 def test_table1_builds_the_core_paper_system() -> None:
     # PAMSystem.from_paper() is the core's own transcription of Table 1
     mine = paper.case_system(DATA.case(1))
