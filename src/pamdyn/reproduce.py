@@ -300,7 +300,8 @@ def run_reproduction(
                     "Floquet stability map of the Table 1 system (colour: growth rate, 1/s). "
                     "Markers: the Table 2 cases at Omega = 1 (s) and Omega = 2 (p), white if "
                     "the case's own trivial state is stable, red if unstable (cases 2, 4, 5 "
-                    "differ from Table 1 in Pm, k or mu, so their colour is their own)"
+                    "differ from Table 1 in Pm, k or mu, so their colour is their own); "
+                    "cases at the same point are concentric rings, the first named outermost"
                 ),
             )
         )

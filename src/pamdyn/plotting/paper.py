@@ -121,7 +121,7 @@ def plot_paper_figure(
         ax_p.set_ylabel("velocity dx/dt [mm/s]")
         ax_t.set_title(f"({letters[2 * i]}) time response: {panel.label}", fontsize="small")
         ax_p.set_title(f"({letters[2 * i + 1]}) phase portrait", fontsize="small")
-        ax_t.legend(loc="upper left", fontsize="x-small")
+        ax_t.legend(loc="best", fontsize="x-small")
     fig.suptitle(title)
     return fig
 
