@@ -574,16 +574,28 @@ def _mms(model: SweepModel, *, resonance: str, variant: str) -> dict[str, ArrayL
     }
 
 
+def _variables(*rows: tuple[str, ...]) -> tuple[Variable, ...]:
+    """Return the `Variable` of each row ``(name, units, long_name[, dtype])``."""
+    return tuple(
+        Variable(
+            name=row[0], units=row[1], long_name=row[2], **({"dtype": row[3]} if row[3:] else {})
+        )
+        for row in rows
+    )
+
+
 register_output(
     Output(
         name="static_offset",
         description="mean position eps*f1*L of Eq. (7) without its harmonic terms (Eq. 6)",
-        variables=(
-            Variable(
-                name="static_offset",
-                units="m",
-                long_name="static offset eps*f1*L: mean position, from the unstressed "
-                "position (Eq. 6, sign corrected)",
+        variables=_variables(
+            (
+                "static_offset",
+                "m",
+                (
+                    "static offset eps*f1*L: mean position, from the unstressed "
+                    "position (Eq. 6, sign corrected)"
+                ),
             ),
         ),
         compute=_static_offset,
@@ -593,17 +605,11 @@ register_output(
     Output(
         name="scales",
         description="natural frequency, frequency ratio, excitation frequency and damping",
-        variables=(
-            Variable(name="omega0", units="rad/s", long_name="natural frequency omega0 (Eq. 5)"),
-            Variable(name="Omega", units="1", long_name="frequency ratio Omega (Eq. 6)"),
-            Variable(
-                name="excitation_frequency", units="Hz", long_name="excitation frequency (Eq. 4)"
-            ),
-            Variable(
-                name="damping_coefficient",
-                units="N*s/m",
-                long_name="damping coefficient c = 2 eps mu m omega0 (Eq. 6)",
-            ),
+        variables=_variables(
+            ("omega0", "rad/s", "natural frequency omega0 (Eq. 5)"),
+            ("Omega", "1", "frequency ratio Omega (Eq. 6)"),
+            ("excitation_frequency", "Hz", "excitation frequency (Eq. 4)"),
+            ("damping_coefficient", "N*s/m", "damping coefficient c = 2 eps mu m omega0 (Eq. 6)"),
         ),
         compute=_scales,
     )
@@ -613,22 +619,10 @@ register_output(
         name="transient",
         description="time response of Eq. (7) (pamdyn.simulate): mean, amplitude and "
         "peak-to-peak over excitation periods [periods - window_periods, periods]",
-        variables=(
-            Variable(
-                name="transient_mean",
-                units="m",
-                long_name="time average of x over the window (Eq. 7 integrated)",
-            ),
-            Variable(
-                name="transient_amplitude",
-                units="m",
-                long_name="(max - min)/2 of x over the window (Eq. 7 integrated)",
-            ),
-            Variable(
-                name="transient_peak_to_peak",
-                units="m",
-                long_name="max - min of x over the window (Eq. 7 integrated)",
-            ),
+        variables=_variables(
+            ("transient_mean", "m", "time average of x over the window (Eq. 7 integrated)"),
+            ("transient_amplitude", "m", "(max - min)/2 of x over the window (Eq. 7 integrated)"),
+            ("transient_peak_to_peak", "m", "max - min of x over the window (Eq. 7 integrated)"),
         ),
         compute=_transient,
         requires=("pamdyn.metrics",),
@@ -646,20 +640,13 @@ register_output(
     Output(
         name="stability",
         description="Floquet stability of the trivial state of Eq. (7) (pamdyn.floquet)",
-        variables=(
-            Variable(
-                name="stable",
-                units="1",
-                long_name="all Floquet multipliers inside the unit circle",
-                dtype="bool",
-            ),
-            Variable(
-                name="max_abs_multiplier", units="1", long_name="largest |Floquet multiplier|"
-            ),
-            Variable(
-                name="growth_rate_per_s",
-                units="1/s",
-                long_name="growth rate ln(max|multiplier|)/T of the homogeneous motion",
+        variables=_variables(
+            ("stable", "1", "all Floquet multipliers inside the unit circle", "bool"),
+            ("max_abs_multiplier", "1", "largest |Floquet multiplier|"),
+            (
+                "growth_rate_per_s",
+                "1/s",
+                "growth rate ln(max|multiplier|)/T of the homogeneous motion",
             ),
         ),
         compute=_stability,
@@ -672,22 +659,18 @@ register_output(
         name="steady",
         description="exact periodic steady state by harmonic balance (pamdyn.steady): "
         "mean, amplitude, peak-to-peak swing",
-        variables=(
-            Variable(name="steady_mean", units="m", long_name="time average of x over a period"),
-            Variable(
-                name="steady_amplitude", units="m", long_name="(max - min)/2 of x over a period"
-            ),
-            Variable(
-                name="steady_peak_to_peak",
-                units="m",
-                long_name="swing max - min of x over a period",
-            ),
-            Variable(
-                name="steady_status",
-                units="1",
-                long_name="pamdyn.steady status: 0 ok, 1 unstable (no steady state), "
-                "2 not converged, 3 singular, 4 stability unchecked",
-                dtype="int64",
+        variables=_variables(
+            ("steady_mean", "m", "time average of x over a period"),
+            ("steady_amplitude", "m", "(max - min)/2 of x over a period"),
+            ("steady_peak_to_peak", "m", "swing max - min of x over a period"),
+            (
+                "steady_status",
+                "1",
+                (
+                    "pamdyn.steady status: 0 ok, 1 unstable (no steady state), "
+                    "2 not converged, 3 singular, 4 stability unchecked"
+                ),
+                "int64",
             ),
         ),
         compute=_steady,
@@ -701,23 +684,14 @@ register_output(
         description="first-order multiple-scales estimate (pamdyn.mms.fixed_points) near "
         "Omega = 1 (resonance='simple') or Omega = 2 ('principal'); valid for small eps and "
         "small detuning only",
-        variables=(
-            Variable(
-                name="mms_mean",
-                units="m",
-                long_name="MMS mean position of the steady state (Eq. 11 or 14)",
+        variables=_variables(
+            ("mms_mean", "m", "MMS mean position of the steady state (Eq. 11 or 14)"),
+            (
+                "mms_amplitude",
+                "m",
+                "MMS amplitude a of the slow-flow fixed point (Eqs. 9-10 or 12-13)",
             ),
-            Variable(
-                name="mms_amplitude",
-                units="m",
-                long_name="MMS amplitude a of the slow-flow fixed point (Eqs. 9-10 or 12-13)",
-            ),
-            Variable(
-                name="mms_stable",
-                units="1",
-                long_name="slow-flow fixed point stable (Jacobian eigenvalues)",
-                dtype="bool",
-            ),
+            ("mms_stable", "1", "slow-flow fixed point stable (Jacobian eigenvalues)", "bool"),
         ),
         compute=_mms,
         requires=("pamdyn.mms",),
