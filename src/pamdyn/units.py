@@ -64,21 +64,21 @@ class Dimension:
 
 
 _DIMENSIONS: dict[str, Dimension] = {
-    d.name: d
-    for d in (
-        Dimension("mass", "kg", "6 kg"),
-        Dimension("stiffness", "N/m", "12 N/mm"),
-        Dimension("damping coefficient", "N*s/m", "30 N*s/m"),
-        Dimension("acceleration", "m/s^2", "9.81 m/s^2"),
-        Dimension("force", "N", "-234.25 N"),
-        Dimension("force per pressure", "N/Pa", "1.96 N/kPa"),
-        Dimension("force per pressure squared", "N/Pa^2", "-0.003 N/kPa^2"),
-        Dimension("length", "m", "74 mm"),
-        Dimension("pressure", "Pa", "30 kPa"),
-        Dimension("time", "s", "2 s"),
-        Dimension("velocity", "m/s", "0 m/s"),
-        Dimension("frequency", "rad/s", "6.4 Hz"),
-        Dimension("dimensionless", "", "0.02"),
+    row[0]: Dimension(*row)
+    for row in (
+        ("mass", "kg", "6 kg"),
+        ("stiffness", "N/m", "12 N/mm"),
+        ("damping coefficient", "N*s/m", "30 N*s/m"),
+        ("acceleration", "m/s^2", "9.81 m/s^2"),
+        ("force", "N", "-234.25 N"),
+        ("force per pressure", "N/Pa", "1.96 N/kPa"),
+        ("force per pressure squared", "N/Pa^2", "-0.003 N/kPa^2"),
+        ("length", "m", "74 mm"),
+        ("pressure", "Pa", "30 kPa"),
+        ("time", "s", "2 s"),
+        ("velocity", "m/s", "0 m/s"),
+        ("frequency", "rad/s", "6.4 Hz"),
+        ("dimensionless", "", "0.02"),
     )
 }
 
