@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from pamdyn import _validate
+from pamdyn.plotting._common import get_axes
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -24,15 +25,6 @@ if TYPE_CHECKING:  # pragma: no cover
     from pamdyn.calibration import MuscleFit, ResponseUncertainty
 
 __all__ = ["plot_fit_residuals", "plot_muscle_fit", "plot_response_uncertainty"]
-
-
-def _axes(ax: Axes | None) -> Axes:
-    if ax is not None:
-        return ax
-    import matplotlib.pyplot as plt
-
-    _, new = plt.subplots()
-    return new
 
 
 def _levels(fit: MuscleFit, displacements: ArrayLike | None, most: int) -> np.ndarray:
@@ -86,7 +78,7 @@ def plot_muscle_fit(
         The axes drawn on.
     """
     _validate.choice("band", band, ("mean", "prediction"))
-    axes = _axes(ax)
+    axes = get_axes(ax)
     levels = _levels(fit, displacements, int(most))
     P = fit.pressure
     grid = np.linspace(float(P.min()), float(P.max()), 200)
@@ -145,7 +137,7 @@ def plot_fit_residuals(
         The axes drawn on.
     """
     _validate.choice("against", against, ("pressure", "displacement", "fitted"))
-    axes = _axes(ax)
+    axes = get_axes(ax)
     horizontal = {
         "pressure": (fit.pressure / 1e3, "pressure P [kPa]"),
         "displacement": (fit.displacement * 1e3, "displacement x [mm]"),
@@ -211,7 +203,7 @@ def plot_response_uncertainty(
             f"`{quantity}` was not computed: {'; '.join(result.unavailable) or 'not requested'}."
         )
     f, unit = (1e3, "mm") if q.unit == "m" else (1.0, "")
-    axes = _axes(ax)
+    axes = get_axes(ax)
     values = q.samples[np.isfinite(q.samples)] * f
     style.setdefault("alpha", 0.7)
     axes.hist(values, bins=int(bins), **style)

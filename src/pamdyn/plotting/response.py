@@ -18,6 +18,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from pamdyn.plotting._common import get_axes
+
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
 
@@ -26,20 +28,14 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["plot_frequency_response", "plot_steady_orbit"]
 
+#: Size in inches of the figure made when no axes are given.
+_FIGSIZE = (8.0, 4.5)
+
 _QUANTITIES = {
     "amplitude": ("amplitude_mm", "amplitude (max - min)/2 [mm]"),
     "mean": ("mean_mm", "mean position [mm]"),
     "peak_to_peak": ("peak_to_peak_mm", "peak-to-peak swing [mm]"),
 }
-
-
-def _axes(ax: Axes | None) -> Axes:
-    if ax is not None:
-        return ax
-    import matplotlib.pyplot as plt
-
-    _, new = plt.subplots(figsize=(8.0, 4.5))
-    return new
 
 
 def _extra_curves(
@@ -129,7 +125,7 @@ def plot_frequency_response(
         raise ValueError(f"`quantity` must be one of {options}; got {quantity!r}.")
     fr = frequency_response() if response is None else response
     attr, ylabel = _QUANTITIES[quantity]
-    axes = _axes(ax)
+    axes = get_axes(ax, figsize=_FIGSIZE)
     y = np.asarray(getattr(fr, attr))
     style.setdefault("color", "C0")
     style.setdefault("lw", 1.4)
@@ -216,7 +212,7 @@ def plot_steady_orbit(
     matplotlib.axes.Axes
         The axes drawn on.
     """
-    axes = _axes(ax)
+    axes = get_axes(ax, figsize=_FIGSIZE)
     j = (0,) * len(steady.shape) if index is None else tuple(index)
     f_hz = float(np.asarray(steady.frequency_hz)[j])
     t = np.linspace(0.0, float(periods) / f_hz, 400)

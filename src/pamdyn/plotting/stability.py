@@ -20,6 +20,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from pamdyn.plotting._common import get_axes
+
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
 
@@ -27,21 +29,15 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["plot_safe_operating_map", "plot_stability_chart"]
 
+#: Size in inches of the figure made when no axes are given.
+_FIGSIZE = (7.0, 4.5)
+
 _CURVE_STYLE = {
     ("principal", 1): {"color": "tab:blue", "linestyle": "--"},
     ("simple", 1): {"color": "tab:green", "linestyle": "--"},
     ("principal", 2): {"color": "tab:blue", "linestyle": ":"},
     ("simple", 2): {"color": "tab:green", "linestyle": ":"},
 }
-
-
-def _axes(ax: Axes | None) -> Axes:
-    if ax is not None:
-        return ax
-    import matplotlib.pyplot as plt
-
-    _, new = plt.subplots(figsize=(7.0, 4.5))
-    return new
 
 
 def _draw_curve(
@@ -104,7 +100,7 @@ def plot_stability_chart(
     if chart is None:
         chart = stability_chart(mms_orders=(1, 2))
     chart_ = chart.chart if isinstance(chart, SafeOperatingMap) else chart
-    ax = _axes(ax)
+    ax = get_axes(ax, figsize=_FIGSIZE)
     x, xlabel = chart_.display("x")
     y, ylabel = chart_.display("y")
     growth = np.asarray(chart_.growth_rate_per_s, dtype=np.float64)
@@ -193,7 +189,7 @@ def plot_safe_operating_map(
     """
     from matplotlib.colors import ListedColormap
 
-    ax = _axes(ax)
+    ax = get_axes(ax, figsize=_FIGSIZE)
     chart = safe_map.chart
     x, xlabel = chart.display("x")
     y, ylabel = chart.display("y")

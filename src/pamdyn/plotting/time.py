@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any, Protocol
 
-import numpy as np
+from pamdyn.plotting._common import get_axes, plot_rows, rows
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -27,20 +27,6 @@ class _Timed(Protocol):
 
     @property
     def x(self) -> Any: ...  # pragma: no cover
-
-
-def _axes(ax: Axes | None) -> Axes:
-    if ax is not None:
-        return ax
-    import matplotlib.pyplot as plt
-
-    _, new = plt.subplots()
-    return new
-
-
-def _rows(arr: Any) -> np.ndarray:
-    a = np.asarray(arr, dtype=np.float64)
-    return a.reshape(-1, a.shape[-1]) if a.ndim > 1 else a[None, :]
 
 
 def plot_time_response(
@@ -65,11 +51,8 @@ def plot_time_response(
     matplotlib Axes
         The axes drawn on.
     """
-    axes = _axes(ax)
-    t = _rows(result.t)
-    x = _rows(result.x) * 1e3
-    for i in range(x.shape[0]):
-        axes.plot(t[min(i, t.shape[0] - 1)], x[i], label=label if i == 0 else None, **style)
+    axes = get_axes(ax)
+    plot_rows(axes, rows(result.t), rows(result.x) * 1e3, label, **style)
     axes.set_xlabel("time t [s]")
     axes.set_ylabel("displacement x [mm]")
     return axes
@@ -96,11 +79,8 @@ def plot_phase_portrait(
     matplotlib Axes
         The axes drawn on.
     """
-    axes = _axes(ax)
-    x = _rows(result.x) * 1e3
-    v = _rows(result.v) * 1e3
-    for i in range(x.shape[0]):
-        axes.plot(x[i], v[i], label=label if i == 0 else None, **style)
+    axes = get_axes(ax)
+    plot_rows(axes, rows(result.x) * 1e3, rows(result.v) * 1e3, label, **style)
     axes.set_xlabel("displacement x [mm]")
     axes.set_ylabel("velocity dx/dt [mm/s]")
     return axes
