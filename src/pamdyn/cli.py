@@ -624,6 +624,37 @@ def _figure_title(case: Case, sets: list[str] | None) -> str:
     return title + "".join(f"; {o}" for o in sets or ())
 
 
+def _save_figure(
+    draw: Callable[..., None],
+    stem: Path,
+    formats: tuple[str, ...],
+    title: str,
+    *,
+    figsize: tuple[float, float],
+    ncols: int = 1,
+) -> list[Path]:
+    """Draw a figure with the Agg backend and write it atomically in each format.
+
+    ``draw(ax)`` (or ``draw(ax1, ax2)`` for ``ncols=2``) fills the axes; the
+    figure gets `title`, is written as ``stem.<format>`` at 150 dpi and is closed
+    even when drawing or writing fails.  Returns the files written.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pamdyn import io
+
+    fig, axes = plt.subplots(1, ncols, figsize=figsize, layout="constrained", squeeze=False)
+    try:
+        draw(*axes[0])
+        fig.suptitle(title, fontsize="medium")
+        return [io.write_figure(stem.with_suffix(f".{f}"), fig, dpi=150) for f in formats]
+    finally:
+        plt.close(fig)
+
+
 def _time_figure(
     result: Any,
     mms: Any,
@@ -632,16 +663,9 @@ def _time_figure(
     case: Case,
     sets: list[str] | None,
 ) -> list[Path]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from pamdyn import io
     from pamdyn.plotting.time import plot_phase_portrait, plot_time_response
 
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
-    try:
+    def draw(ax1: Any, ax2: Any) -> None:
         label = f"numerical, {result.equation}"
         plot_time_response(result, ax=ax1, label=label, lw=1.0)
         plot_phase_portrait(result, ax=ax2, label=label, lw=0.8)
@@ -653,10 +677,9 @@ def _time_figure(
         start = max(0.0, t_end - case.simulation.window_periods * float(case.pressure.period))
         ax1.axvspan(start, t_end, color="0.9", zorder=0, label="measurement window")
         ax1.legend(loc="best", fontsize="small")
-        fig.suptitle(_figure_title(case, sets), fontsize="medium")
-        return [io.write_figure(stem.with_suffix(f".{f}"), fig, dpi=150) for f in formats]
-    finally:
-        plt.close(fig)
+
+    title = _figure_title(case, sets)
+    return _save_figure(draw, stem, formats, title, figsize=(11, 4.2), ncols=2)
 
 
 def _print_time_summary(summary: dict[str, Any], files: list[Path]) -> None:
@@ -810,21 +833,12 @@ def _steady_line(summary: dict[str, Any]) -> str:
 def _steady_figure(
     state: Any, stem: Path, formats: tuple[str, ...], case: Case, sets: list[str] | None
 ) -> list[Path]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from pamdyn import io
     from pamdyn.plotting.response import plot_steady_orbit
 
-    fig, ax = plt.subplots(figsize=(7, 4), layout="constrained")
-    try:
+    def draw(ax: Any) -> None:
         plot_steady_orbit(state, ax=ax, periods=case.values["steady"]["periods"])
-        fig.suptitle(_figure_title(case, sets), fontsize="medium")
-        return [io.write_figure(stem.with_suffix(f".{f}"), fig, dpi=150) for f in formats]
-    finally:
-        plt.close(fig)
+
+    return _save_figure(draw, stem, formats, _figure_title(case, sets), figsize=(7, 4))
 
 
 @app.command(
@@ -969,26 +983,13 @@ def response(
 def _response_figure(
     fr: Any, stem: Path, formats: tuple[str, ...], case: Case, sets: list[str] | None
 ) -> list[Path]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from pamdyn import io
     from pamdyn.plotting.response import plot_frequency_response
 
-    fig, ax = plt.subplots(figsize=(8, 5), layout="constrained")
-    try:
-        plot_frequency_response(
-            fr,
-            ax=ax,
-            quantity=case.values["response"]["quantity"],
-            mms=case.values["response"]["mms"],
-        )
-        fig.suptitle(_figure_title(case, sets), fontsize="medium")
-        return [io.write_figure(stem.with_suffix(f".{f}"), fig, dpi=150) for f in formats]
-    finally:
-        plt.close(fig)
+    def draw(ax: Any) -> None:
+        opts = case.values["response"]
+        plot_frequency_response(fr, ax=ax, quantity=opts["quantity"], mms=opts["mms"])
+
+    return _save_figure(draw, stem, formats, _figure_title(case, sets), figsize=(8, 5))
 
 
 def _print_response_summary(summary: dict[str, Any], files: list[Path]) -> None:
@@ -1144,21 +1145,12 @@ def stability(
 def _stability_figure(
     chart: Any, stem: Path, formats: tuple[str, ...], case: Case, sets: list[str] | None
 ) -> list[Path]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from pamdyn import io
     from pamdyn.plotting.stability import plot_stability_chart
 
-    fig, ax = plt.subplots(figsize=(8, 5.5), layout="constrained")
-    try:
+    def draw(ax: Any) -> None:
         plot_stability_chart(chart, ax=ax)
-        fig.suptitle(_figure_title(case, sets), fontsize="medium")
-        return [io.write_figure(stem.with_suffix(f".{f}"), fig, dpi=150) for f in formats]
-    finally:
-        plt.close(fig)
+
+    return _save_figure(draw, stem, formats, _figure_title(case, sets), figsize=(8, 5.5))
 
 
 @app.command(
@@ -1424,22 +1416,14 @@ def fit(
 
 
 def _fit_figure(result: Any, stem: Path, formats: tuple[str, ...]) -> list[Path]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from pamdyn import io
     from pamdyn.plotting.calibration import plot_fit_residuals, plot_muscle_fit
 
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
-    try:
+    def draw(ax1: Any, ax2: Any) -> None:
         plot_muscle_fit(result, ax=ax1)
         plot_fit_residuals(result, ax=ax2)
-        fig.suptitle(f"Eq. (2) fitted to {result.source}", fontsize="medium")
-        return [io.write_figure(stem.with_suffix(f".{f}"), fig, dpi=150) for f in formats]
-    finally:
-        plt.close(fig)
+
+    title = f"Eq. (2) fitted to {result.source}"
+    return _save_figure(draw, stem, formats, title, figsize=(11, 4.2), ncols=2)
 
 
 @app.command(
