@@ -279,6 +279,15 @@ def test_table2_accepts_paper_case_records():
     np.testing.assert_array_equal(t.stable, charts.paper_case_stability().stable)
 
 
+@pytest.mark.parametrize("case", range(5))
+def test_table2_default_cases_are_the_papers(table2, case):
+    # Table 2 of the paper (typed in TABLE2 above), reached through pamdyn.paper by default
+    number, k, P0, Pm, mu = TABLE2[case]
+    assert table2.labels[case] == f"case {number}"
+    assert (table2.stiffness[case], table2.amplitude[case]) == (k, P0)
+    assert (table2.mean[case], table2.mu[case]) == (Pm, mu)
+
+
 def test_table2_rows_carry_units(table2):
     rows = table2.rows()
     assert len(rows) == 10

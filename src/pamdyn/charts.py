@@ -85,17 +85,6 @@ CHART_PARAMETERS: dict[str, _Parameter] = {
 }
 _FREQUENCY_AXES = ("frequency", "frequency_ratio")
 
-#: Table 2 of [1]_: (case, k in N/m, P0 in Pa, Pm in Pa, mu), with eps = 0.1.
-#: pamdyn.paper owns the paper data; this copy only provides the default of
-#: `paper_case_stability`, which also accepts `pamdyn.paper.PaperCase` records.
-_TABLE2_CASES: tuple[tuple[int, float, float, float, float], ...] = (
-    (1, 12e3, 7e3, 30e3, 0.02),
-    (2, 12e3, 7e3, 50e3, 0.02),
-    (3, 12e3, 70e3, 30e3, 0.02),
-    (4, 8e3, 7e3, 30e3, 0.02),
-    (5, 12e3, 7e3, 30e3, 0.1),
-)
-
 
 # ------------------------------------------------------------------------ records
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -763,8 +752,11 @@ def paper_case_stability(
     >>> t.stable.tolist()[0]  # case 1: Omega = 1 stable, Omega = 2 in the principal tongue
     [True, False]
     """
-    raw = _TABLE2_CASES if cases is None else cases
-    rows = [_case_tuple(c, i) for i, c in enumerate(raw)]
+    if cases is None:
+        from pamdyn.paper import load_paper
+
+        cases = load_paper().cases
+    rows = [_case_tuple(c, i) for i, c in enumerate(cases)]
     if not rows:
         raise ValueError("`cases` must contain at least one case; got an empty sequence.")
     labels = tuple(r[0] for r in rows)
