@@ -357,7 +357,8 @@ def terminal_table(results: Sequence[CaseResult]) -> str:
     lines.append(
         "ours/numer.: Eq. (7) integrated under pamdyn's reading of how Table 2 was measured "
         "(see report); MMS-pap/MMS-cor: multiple scales with the paper's and the corrected "
-        "forcing, same reading; steady amp: exact periodic steady state of Eq. (7) as printed."
+        "forcing, same reading; steady amp: exact periodic steady state of Eq. (7) as printed "
+        "(the motion settles on it only where the verdict is not 'unstable')."
     )
     return "\n".join(lines)
 
@@ -442,8 +443,9 @@ def reproduction_blocks(
                 "Means: the mean position eps*f1 with m = 6 kg reproduces every printed mean "
                 "of cases 1, 2, 4 and 5 within 1 % at both resonances.",
                 "Simple-resonance amplitudes (3.70, 3.35, 7.45, 2.83 mm) are not steady "
-                "amplitudes: Eq. (7) as printed (damping 2*eps*mu, a damping ratio of 0.002) "
-                "has steady amplitudes of 48-489 mm at exact resonance. They are reproduced "
+                "amplitudes: Eq. (7) as printed (damping 2*eps*mu, a damping ratio eps*mu of "
+                "0.002, 0.01 in case 5) has steady amplitudes of 48-489 mm at exact "
+                "resonance. They are reproduced "
                 "(within 5 %) by the first 9 tau (1.4 excitation cycles, about 0.23 s) of the "
                 "response from the static position with damping 2*mu*x' instead of "
                 "2*eps*mu*x'. The detuning is not determined by the table (sigma = +-1 fit "
