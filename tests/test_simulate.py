@@ -151,6 +151,10 @@ def test_explicit_initial_state_is_used():
         ),
         ({"periods": 2, "samples_per_period": 0}, r"`samples_per_period` must be > 0"),
         ({"periods": 2, "rtol": 0.0}, r"`rtol` must be > 0"),
+        # atol = 0 or NaN used to hang solve_ivp (0/0 in its error scale)
+        ({"periods": 2, "atol": 0.0}, r"`atol` must be > 0 m; got 0.0"),
+        ({"periods": 2, "atol": float("nan")}, r"`atol` must be a finite number"),
+        ({"periods": 2, "samples_per_period": 0.5}, r"`samples_per_period` must be a whole"),
     ],
 )
 def test_invalid_simulation_options_are_rejected(kwargs, match):
@@ -166,3 +170,38 @@ def test_family_with_several_periods_needs_an_explicit_end():
     with pytest.raises(ValueError, match="pass `tau_end` instead"):
         simulate(osc, periods=3)
     assert simulate(osc, tau_end=10.0).x.shape[0] == 2
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"periods": 2, "atol": 0.0}, r"`atol` must be > 0 m; got 0.0"),
+        ({"periods": 2, "method": "monodromy"}, r"`method='monodromy'` integrates Eq. \(7\)"),
+    ],
+)
+def test_invalid_physical_simulation_options_are_rejected(kwargs, match):
+    system = _system()
+    p = HarmonicPressure(mean=30e3, amplitude=7e3, angular_frequency=40.0)
+    with pytest.raises(ValueError, match=match):
+        simulate_physical(system, p, **kwargs)
+
+
+@pytest.mark.parametrize("n_members", [1, 400])
+def test_each_family_member_is_as_accurate_as_alone(n_members):
+    # Source: closed form. With p1 = p2 = f2 = 0 and a start from rest at x = 0,
+    # x = F0 [1 - e^{-zeta tau} (cos wd tau + zeta / wd sin wd tau)], wd = sqrt(1 - zeta^2).
+    # Member 0 moves; the others have f1 = 0 and stay exactly at rest. solve_ivp's error
+    # norm is an RMS over all components, so without a per-member tolerance the quiet
+    # members dilute the moving one's error (it grew ~20x for 400 members). Bound: 5 rtol,
+    # the accuracy a single oscillator reaches over this span at rtol 1e-8 (1.7 rtol).
+    eps, mu, f1, rtol = 0.1, 0.3, 0.134, 1e-8
+    f = np.zeros(n_members)
+    f[0] = f1
+    osc = NondimensionalOscillator(eps=eps, mu=mu, p1=0.0, p2=0.0, f1=f, f2=0.0, Omega=1.3)
+    r = simulate(osc, tau_end=300.0, initial="rest", rtol=rtol, atol=1e-12)
+    zeta = eps * mu
+    wd = np.sqrt(1 - zeta**2)
+    tau = r.tau
+    ref = eps * f1 * (1 - np.exp(-zeta * tau) * (np.cos(wd * tau) + zeta / wd * np.sin(wd * tau)))
+    assert np.max(np.abs(r.x_nd[0] - ref)) <= 5 * rtol * eps * f1
+    assert np.all(r.x_nd[1:] == 0.0)

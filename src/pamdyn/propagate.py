@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from pamdyn import _validate
+from pamdyn import _timegrid, _validate
 from pamdyn.oscillator import NondimensionalOscillator
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -361,44 +361,21 @@ def simulate_monodromy(
     TimeResponse
         With ``method="monodromy"``.
     """
-    from pamdyn.simulate import (
-        TimeResponse,
-        _end_time,
-        _finish,
-        _initial_state,
-        _rescale_time,
-        _samples,
-    )
+    from pamdyn.simulate import _eq7_response, _tolerances
 
     osc = oscillator
-    shape = osc.shape
-    tau_stop = _end_time(tau_end, periods, osc.period, "tau_end")
-    L = np.asarray(osc.length)
-    w0 = np.asarray(osc.omega0)
-    x_eq = np.broadcast_to(np.asarray(osc.static_offset) * L, shape).astype(np.float64)
-    label, x0_m, v0_m = _initial_state(initial, x_eq)
-    x0 = x0_m / L
-    v0 = v0_m / (L * w0)
-    n_samples = _samples(tau_stop, osc.period, samples_per_period)
-    tau = np.linspace(0.0, tau_stop, n_samples)
-    atol_nd = float(np.min(float(_validate.positive("atol", atol)) / L))
-    x, v, status, message = propagate(
-        osc, tau, (x0, v0), rtol=float(_validate.positive("rtol", rtol)), atol=atol_nd
+    r_tol, a_tol = _tolerances(rtol, atol)
+    tau_stop = _timegrid.end_time(tau_end, periods, osc.period, "tau_end")
+    tau = _timegrid.sample_grid(tau_stop, osc.period, samples_per_period)
+    label, x0, v0 = _timegrid.eq7_initial_state(osc, initial)
+    atol_nd = float(np.min(a_tol / np.asarray(osc.length)))
+    x, v, status, message = propagate(osc, tau, (x0, v0), rtol=r_tol, atol=atol_nd)
+    run = (
+        label,
+        "monodromy",
+        r_tol,
+        a_tol,
+        status,
+        message or "one-period map and monodromy powers",
     )
-    return _finish(
-        TimeResponse(
-            t=_rescale_time(tau, 1.0 / w0),
-            tau=tau,
-            x=x * L[..., None],
-            v=v * (L * w0)[..., None],
-            oscillator=osc,
-            equation="Eq. (7)",
-            initial=label,
-            method="monodromy",
-            rtol=float(rtol),
-            atol=float(atol),
-            status=status,
-            message=message or "one-period map and monodromy powers",
-        ),
-        raise_on_failure,
-    )
+    return _eq7_response(osc, tau, x, v, run, raise_on_failure)

@@ -19,7 +19,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from pamdyn import _validate
+from pamdyn import _timegrid, _validate
 from pamdyn.oscillator import NondimensionalOscillator
 from pamdyn.pressure import HarmonicPressure
 from pamdyn.system import PAMSystem
@@ -103,58 +103,33 @@ class TimeResponse:
         return np.asarray(self.v / (np.asarray(osc.length) * np.asarray(osc.omega0))[..., None])
 
 
-def _initial_state(
-    initial: InitialState, x_equilibrium: _FloatArray
-) -> tuple[str, _FloatArray, _FloatArray]:
-    """Return ``(label, x0, v0)`` in m and m/s, broadcast to `x_equilibrium`."""
-    if isinstance(initial, str):
-        _validate.choice("initial", initial, ("equilibrium", "rest"))
-        x0 = x_equilibrium if initial == "equilibrium" else np.zeros_like(x_equilibrium)
-        return initial, x0, np.zeros_like(x_equilibrium)
-    try:
-        x0_, v0_ = initial
-    except (TypeError, ValueError):
-        raise ValueError(
-            "`initial` must be 'equilibrium', 'rest' or a pair (x0 in m, v0 in m/s); "
-            f"got {initial!r}."
-        ) from None
-    x0 = np.broadcast_to(np.asarray(_validate.finite("initial x0", x0_, "m")), x_equilibrium.shape)
-    v0 = np.broadcast_to(
-        np.asarray(_validate.finite("initial v0", v0_, "m/s")), x_equilibrium.shape
-    )
-    return f"x0={float(np.ravel(x0)[0])!r} m, v0={float(np.ravel(v0)[0])!r} m/s", x0, v0
+# Shared set-up (pamdyn._timegrid); the old private names stay for pamdyn.mms.response.
+_initial_state = _timegrid.initial_state
+_end_time = _timegrid.end_time
+_rescale_time = _timegrid.rescale_time
 
 
-def _end_time(end: float | None, periods: float | None, period: object, end_name: str) -> float:
-    """Return the end of the time span from an explicit end or a number of periods."""
-    if (end is None) == (periods is None):
-        raise ValueError(f"give exactly one of `{end_name}` and `periods`; got both or neither.")
-    if end is not None:
-        return float(_validate.positive(end_name, end))
-    assert periods is not None  # guaranteed by the check above
-    n = float(_validate.positive("periods", periods))
-    T = np.asarray(period)
-    if T.ndim and not np.allclose(T, T.reshape(-1)[0], rtol=1e-14, atol=0.0):
-        raise ValueError(
-            f"`periods` needs one excitation period, but the parameters give several; "
-            f"pass `{end_name}` instead."
-        )
-    return n * float(T.reshape(-1)[0])
+def _tolerances(rtol: float, atol: float) -> tuple[float, float]:
+    """Return validated ``(rtol, atol)``; `atol` in m (0 or NaN would hang `solve_ivp`)."""
+    return float(_validate.positive("rtol", rtol)), float(_validate.positive("atol", atol, "m"))
 
 
 def _integrate(
     accel: Callable[[float, _FloatArray, _FloatArray], _FloatArray],
     x0: _FloatArray,
     v0: _FloatArray,
-    t_end: float,
-    n_samples: int,
+    t_eval: _FloatArray,
     *,
     method: str,
     rtol: float,
     atol_x: float,
     atol_v: float,
 ) -> tuple[_FloatArray, _FloatArray, _FloatArray, int, str]:
-    """Integrate x'' = accel(t, x, v) for all broadcast oscillators together."""
+    """Integrate x'' = accel(t, x, v) for all broadcast oscillators together.
+
+    The tolerances hold for each oscillator as if it were integrated alone
+    (see `pamdyn._timegrid.family_tolerances`).
+    """
     from scipy.integrate import solve_ivp
 
     shape = x0.shape
@@ -167,30 +142,51 @@ def _integrate(
         return np.concatenate((v.reshape(-1), a.reshape(-1)))
 
     y0 = np.concatenate((x0.reshape(-1), v0.reshape(-1))).astype(np.float64)
-    atol = np.concatenate((np.full(n, atol_x), np.full(n, atol_v)))
-    t_eval = np.linspace(0.0, t_end, n_samples)
-    sol = solve_ivp(rhs, (0.0, t_end), y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol)
+    r, atol = _timegrid.family_tolerances(
+        rtol, np.concatenate((np.full(n, atol_x), np.full(n, atol_v))), n
+    )
+    span = (0.0, float(t_eval[-1]))
+    sol = solve_ivp(rhs, span, y0, method=method, t_eval=t_eval, rtol=r, atol=atol)
     nt = sol.t.size
     x = sol.y[:n].reshape((*shape, nt))
     v = sol.y[n:].reshape((*shape, nt))
     return sol.t, x, v, int(sol.status), str(sol.message)
 
 
-def _rescale_time(time: _FloatArray, factor: _FloatArray) -> _FloatArray:
-    """Return ``time * factor``: shape (n,) for one factor, (..., n) for several."""
-    f = np.asarray(factor, dtype=np.float64)
-    if f.size == 1 or np.all(f == f.reshape(-1)[0]):
-        return np.asarray(time * float(f.reshape(-1)[0]), dtype=np.float64)
-    return np.asarray(time * f[..., None], dtype=np.float64)
+def _response(
+    osc: NondimensionalOscillator,
+    *,
+    t: _FloatArray,
+    tau: _FloatArray,
+    x: _FloatArray,
+    v: _FloatArray,
+    equation: Literal["Eq. (7)", "Eq. (3)"],
+    run: tuple[str, str, float, float, int, str],
+    raise_on_failure: bool,
+    system: PAMSystem | None = None,
+    pressure: HarmonicPressure | None = None,
+) -> TimeResponse:
+    """Build the read-only `TimeResponse`; raise if asked and the run failed.
 
-
-def _samples(end: float, period: object, samples_per_period: int) -> int:
-    spp = int(_validate.positive("samples_per_period", samples_per_period))
-    T = float(np.min(np.asarray(period)))
-    return max(2, int(np.ceil(end / T * spp)) + 1)
-
-
-def _finish(result: TimeResponse, raise_on_failure: bool) -> TimeResponse:
+    `run` is ``(initial label, method, rtol, atol [m], status, message)``.
+    """
+    label, method, rtol, atol, status, message = run
+    result = TimeResponse(
+        t=t,
+        tau=tau,
+        x=x,
+        v=v,
+        oscillator=osc,
+        equation=equation,
+        initial=label,
+        method=method,
+        rtol=float(rtol),
+        atol=float(atol),
+        status=status,
+        message=message,
+        system=system,
+        pressure=pressure,
+    )
     for arr in (result.t, result.tau, result.x, result.v):
         arr.setflags(write=False)
     if raise_on_failure and not result.success:
@@ -199,6 +195,29 @@ def _finish(result: TimeResponse, raise_on_failure: bool) -> TimeResponse:
             f"{result.message}. Loosen `rtol`/`atol` or shorten the span."
         )
     return result
+
+
+def _eq7_response(
+    osc: NondimensionalOscillator,
+    tau: _FloatArray,
+    x: _FloatArray,
+    v: _FloatArray,
+    run: tuple[str, str, float, float, int, str],
+    raise_on_failure: bool,
+) -> TimeResponse:
+    """`_response` of an Eq. (7) run: x, dx/dτ in units of L scaled to m, m/s, t in s."""
+    L = np.asarray(osc.length)
+    w0 = np.asarray(osc.omega0)
+    return _response(
+        osc,
+        t=_timegrid.rescale_time(tau, 1.0 / w0),
+        tau=tau,
+        x=x * L[..., None],
+        v=v * (L * w0)[..., None],
+        equation="Eq. (7)",
+        run=run,
+        raise_on_failure=raise_on_failure,
+    )
 
 
 def simulate(
@@ -276,15 +295,11 @@ def simulate(
             raise_on_failure=raise_on_failure,
         )
     osc = oscillator
-    shape = osc.shape
-    tau_stop = _end_time(tau_end, periods, osc.period, "tau_end")
+    r_tol, a_tol = _tolerances(rtol, atol)
+    tau_stop = _timegrid.end_time(tau_end, periods, osc.period, "tau_end")
+    grid = _timegrid.sample_grid(tau_stop, osc.period, samples_per_period)
+    label, x0, v0 = _timegrid.eq7_initial_state(osc, initial)
     e = np.asarray(osc.eps)
-    L = np.asarray(osc.length)
-    w0 = np.asarray(osc.omega0)
-    x_eq = np.broadcast_to(np.asarray(osc.static_offset) * L, shape).astype(np.float64)
-    label, x0_m, v0_m = _initial_state(initial, x_eq)
-    x0 = x0_m / L
-    v0 = v0_m / (L * w0)
     mu, p1, p2 = np.asarray(osc.mu), np.asarray(osc.p1), np.asarray(osc.p2)
     f1, f2, W = np.asarray(osc.f1), np.asarray(osc.f2), np.asarray(osc.Omega)
 
@@ -293,35 +308,12 @@ def simulate(
         k = 1.0 + e * (p1 * s + p2 * np.cos(2.0 * W * tau))
         return np.asarray(e * (f1 + f2 * s) - 2.0 * e * mu * v - k * x)  # Eq. (7)
 
-    atol_nd = float(np.min(atol / L))
+    atol_nd = float(np.min(a_tol / np.asarray(osc.length)))
     tau, x, v, status, message = _integrate(
-        accel,
-        np.asarray(x0, dtype=np.float64),
-        np.asarray(v0, dtype=np.float64),
-        tau_stop,
-        _samples(tau_stop, osc.period, samples_per_period),
-        method=method,
-        rtol=float(_validate.positive("rtol", rtol)),
-        atol_x=atol_nd,
-        atol_v=atol_nd,
+        accel, x0, v0, grid, method=method, rtol=r_tol, atol_x=atol_nd, atol_v=atol_nd
     )
-    return _finish(
-        TimeResponse(
-            t=_rescale_time(tau, 1.0 / w0),
-            tau=tau,
-            x=x * L[..., None],
-            v=v * (L * w0)[..., None],
-            oscillator=osc,
-            equation="Eq. (7)",
-            initial=label,
-            method=method,
-            rtol=float(rtol),
-            atol=float(atol),
-            status=status,
-            message=message,
-        ),
-        raise_on_failure,
-    )
+    run = (label, method, r_tol, a_tol, status, message)
+    return _eq7_response(osc, tau, x, v, run, raise_on_failure)
 
 
 def simulate_physical(
@@ -366,11 +358,19 @@ def simulate_physical(
     TimeResponse
         Time in s and τ, displacement in m, velocity in m/s.
     """
+    if method == "monodromy":
+        raise ValueError(
+            "`method='monodromy'` integrates Eq. (7) only; use `simulate` with "
+            "`NondimensionalOscillator.from_system(system, pressure)`, or a `solve_ivp` "
+            "method here."
+        )
+    r_tol, a_tol = _tolerances(rtol, atol)
     osc = NondimensionalOscillator.from_system(system, pressure, eps=eps)
-    t_stop = _end_time(t_end, periods, pressure.period, "t_end")
+    t_stop = _timegrid.end_time(t_end, periods, pressure.period, "t_end")
+    grid = _timegrid.sample_grid(t_stop, pressure.period, samples_per_period)
     shape = np.broadcast_shapes(osc.shape, np.shape(system.mass), np.shape(system.stiffness))
     x_eq = np.broadcast_to(np.asarray(system.static_equilibrium(pressure)), shape)
-    label, x0, v0 = _initial_state(initial, x_eq.astype(np.float64))
+    label, x0, v0 = _timegrid.initial_state(initial, x_eq.astype(np.float64))
     w0 = np.asarray(osc.omega0)
 
     def accel(t: float, x: _FloatArray, v: _FloatArray) -> _FloatArray:
@@ -380,29 +380,21 @@ def simulate_physical(
         accel,
         np.asarray(x0, dtype=np.float64),
         np.asarray(v0, dtype=np.float64),
-        t_stop,
-        _samples(t_stop, pressure.period, samples_per_period),
+        grid,
         method=method,
-        rtol=float(_validate.positive("rtol", rtol)),
-        atol_x=float(atol),
-        atol_v=float(atol * np.min(w0)),
+        rtol=r_tol,
+        atol_x=a_tol,
+        atol_v=float(a_tol * np.min(w0)),
     )
-    return _finish(
-        TimeResponse(
-            t=t,
-            tau=_rescale_time(t, w0),
-            x=x,
-            v=v,
-            oscillator=osc,
-            equation="Eq. (3)",
-            initial=label,
-            method=method,
-            rtol=float(rtol),
-            atol=float(atol),
-            status=status,
-            message=message,
-            system=system,
-            pressure=pressure,
-        ),
-        raise_on_failure,
+    return _response(
+        osc,
+        t=t,
+        tau=_timegrid.rescale_time(t, w0),
+        x=x,
+        v=v,
+        equation="Eq. (3)",
+        run=(label, method, r_tol, a_tol, status, message),
+        raise_on_failure=raise_on_failure,
+        system=system,
+        pressure=pressure,
     )

@@ -1,0 +1,125 @@
+"""Shared set-up of the numerical time responses (internal).
+
+The pieces that `pamdyn.simulate`, `pamdyn.propagate` and `pamdyn.mms.response`
+have in common: the end of the span, the output sample grid, the initial state,
+the rescaling between t [s] and τ, and the tolerances of a batched family
+integration.  Not public API; the public contract is `pamdyn.simulate.simulate`.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from pamdyn import _validate
+
+if TYPE_CHECKING:  # pragma: no cover
+    from pamdyn.oscillator import NondimensionalOscillator
+    from pamdyn.simulate import InitialState
+
+__all__ = [
+    "end_time",
+    "eq7_initial_state",
+    "family_tolerances",
+    "initial_state",
+    "rescale_time",
+    "sample_grid",
+]
+
+_FloatArray = NDArray[np.float64]
+
+#: scipy's floor on `rtol` (smaller values are raised to this with a warning).
+_RTOL_FLOOR = 100.0 * np.finfo(np.float64).eps
+
+
+def initial_state(
+    initial: InitialState, x_equilibrium: _FloatArray
+) -> tuple[str, _FloatArray, _FloatArray]:
+    """Return ``(label, x0, v0)`` in m and m/s, broadcast to `x_equilibrium`."""
+    if isinstance(initial, str):
+        _validate.choice("initial", initial, ("equilibrium", "rest"))
+        x0 = x_equilibrium if initial == "equilibrium" else np.zeros_like(x_equilibrium)
+        return initial, x0, np.zeros_like(x_equilibrium)
+    try:
+        x0_, v0_ = initial
+    except (TypeError, ValueError):
+        raise ValueError(
+            "`initial` must be 'equilibrium', 'rest' or a pair (x0 in m, v0 in m/s); "
+            f"got {initial!r}."
+        ) from None
+    x0 = np.broadcast_to(np.asarray(_validate.finite("initial x0", x0_, "m")), x_equilibrium.shape)
+    v0 = np.broadcast_to(
+        np.asarray(_validate.finite("initial v0", v0_, "m/s")), x_equilibrium.shape
+    )
+    return f"x0={float(np.ravel(x0)[0])!r} m, v0={float(np.ravel(v0)[0])!r} m/s", x0, v0
+
+
+def eq7_initial_state(
+    osc: NondimensionalOscillator, initial: InitialState
+) -> tuple[str, _FloatArray, _FloatArray]:
+    r"""Return ``(label, x0, v0)`` of Eq. (7) in units of the length scale and of ω0 L.
+
+    ``"equilibrium"`` is the mean position :math:`\varepsilon f_1` of Eq. (7);
+    an explicit ``(x0 [m], v0 [m/s])`` is scaled by L and :math:`L\omega_0`.
+    """
+    L = np.asarray(osc.length)
+    w0 = np.asarray(osc.omega0)
+    x_eq = np.broadcast_to(np.asarray(osc.static_offset) * L, osc.shape).astype(np.float64)
+    label, x0_m, v0_m = initial_state(initial, x_eq)
+    x0 = np.asarray(x0_m / L, dtype=np.float64)
+    v0 = np.asarray(v0_m / (L * w0), dtype=np.float64)
+    return label, x0, v0
+
+
+def end_time(end: float | None, periods: float | None, period: object, end_name: str) -> float:
+    """Return the end of the time span from an explicit end or a number of periods."""
+    if (end is None) == (periods is None):
+        raise ValueError(f"give exactly one of `{end_name}` and `periods`; got both or neither.")
+    if end is not None:
+        return float(_validate.positive(end_name, end))
+    assert periods is not None  # guaranteed by the check above
+    n = float(_validate.positive("periods", periods))
+    T = np.asarray(period)
+    if T.ndim and not np.allclose(T, T.reshape(-1)[0], rtol=1e-14, atol=0.0):
+        raise ValueError(
+            f"`periods` needs one excitation period, but the parameters give several; "
+            f"pass `{end_name}` instead."
+        )
+    return n * float(T.reshape(-1)[0])
+
+
+def sample_grid(end: float, period: object, samples_per_period: int) -> _FloatArray:
+    """Return the output times ``0 ... end``, `samples_per_period` per shortest period."""
+    spp = float(_validate.positive("samples_per_period", samples_per_period))
+    if spp != int(spp):
+        raise ValueError(
+            f"`samples_per_period` must be a whole number >= 1; got {samples_per_period!r}."
+        )
+    T = float(np.min(np.asarray(period)))
+    n = max(2, int(np.ceil(end / T * int(spp))) + 1)
+    return np.linspace(0.0, end, n)
+
+
+def rescale_time(time: _FloatArray, factor: _FloatArray) -> _FloatArray:
+    """Return ``time * factor``: shape (n,) for one factor, (..., n) for several."""
+    f = np.asarray(factor, dtype=np.float64)
+    if f.size == 1 or np.all(f == f.reshape(-1)[0]):
+        return np.asarray(time * float(f.reshape(-1)[0]), dtype=np.float64)
+    return np.asarray(time * f[..., None], dtype=np.float64)
+
+
+def family_tolerances(rtol: float, atol: ArrayLike, n_members: int) -> tuple[float, _FloatArray]:
+    """Return `solve_ivp` tolerances that hold for each of `n_members` integrated together.
+
+    `solve_ivp` accepts a step when the root mean square of the scaled error over
+    *all* components is <= 1, so a family of n members integrated as one system
+    lets one member's error grow like sqrt(n) while the others are quiet.
+    Dividing both tolerances by sqrt(n) restores, for every member, the bound
+    it has when integrated alone (a single member is unchanged).  `rtol` is not
+    lowered below scipy's floor of 100 machine epsilons.
+    """
+    scale = 1.0 / np.sqrt(max(int(n_members), 1))
+    r = max(rtol * scale, min(rtol, _RTOL_FLOOR))
+    return float(r), np.asarray(np.asarray(atol, dtype=np.float64) * scale)
