@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pamdyn import _validate
+from pamdyn import _timegrid, _validate
 from pamdyn.mms import principal, simple
 from pamdyn.mms._common import FloatArray, broadcast
 from pamdyn.mms.slow_flow import SlowFlow, slow_flow
@@ -205,13 +205,11 @@ def mms_response(
     >>> round(float(r.x[0]) * 1e3, 2)  # mm, starts at the static position
     13.43
     """
-    from pamdyn.simulate import _end_time, _initial_state
-
     flow = slow_flow(oscillator, resonance, variant=variant)
     osc = oscillator
     shape = osc.shape
     if tau is None:
-        stop = _end_time(tau_end, periods, osc.period, "tau_end")
+        stop = _timegrid.end_time(tau_end, periods, osc.period, "tau_end")
         spp = int(_validate.positive("samples_per_period", samples_per_period))
         n = max(2, int(np.ceil(stop / float(np.min(np.asarray(osc.period))) * spp)) + 1)
         t_nd = np.linspace(0.0, stop, n)
@@ -231,14 +229,12 @@ def mms_response(
         label = f"a0={float(np.ravel(a0)[0])!r}, gamma0={float(np.ravel(g0)[0])!r} rad"
     else:
         x_eq = np.broadcast_to(np.asarray(osc.static_offset) * L, shape).astype(np.float64)
-        label, x0_m, v0_m = _initial_state(initial, x_eq)  # type: ignore[arg-type]
+        label, x0_m, v0_m = _timegrid.initial_state(initial, x_eq)  # type: ignore[arg-type]
         p0, q0 = _match_initial(flow, np.asarray(x0_m / L), np.asarray(v0_m / (L * w0)))
     p, q = flow.solve(t_nd, p0, q0)
     x, v = _reconstruct(flow, t_nd, p, q)
-    from pamdyn.simulate import _rescale_time
-
     out = MMSResponse(
-        t=_rescale_time(t_nd, 1.0 / w0),
+        t=_timegrid.rescale_time(t_nd, 1.0 / w0),
         tau=t_nd,
         x=np.asarray(x * L[..., None]),
         v=np.asarray(v * (L * w0)[..., None]),
