@@ -19,7 +19,7 @@ import json
 import sys
 import traceback
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, NoReturn
 
@@ -252,12 +252,34 @@ def _progress(description: str, quiet: bool) -> Iterator[Callable[..., None]]:
         yield update
 
 
-def _record_warnings() -> contextlib.AbstractContextManager[list[warnings.WarningMessage]]:
-    """Record the analysis's warnings, to print them as one line each (and keep them in JSON)."""
-    return warnings.catch_warnings(record=True)
+class _Run:
+    """What `_analysis` yields: the progress callback, and afterwards the recorded warnings."""
+
+    def __init__(self, update: Callable[..., None], caught: list[warnings.WarningMessage]):
+        self.update = update
+        self.caught = caught
+
+    def messages(self, first: Iterable[str] = ()) -> list[str]:
+        """Return the texts of `first`, then of the recorded warnings, each once."""
+        return _unique([*first, *(str(w.message) for w in self.caught)])
 
 
-def _report_warnings(messages: list[str], quiet: bool, kind: str = "warning") -> None:
+@contextlib.contextmanager
+def _analysis(description: str | None, quiet: bool) -> Iterator[_Run]:
+    """Record every warning the analysis inside raises; show a progress bar if described.
+
+    The warnings are printed one line each and kept in the JSON document; the bar
+    (none without a `description`, or with `quiet`) is on stderr and transient.
+    """
+    with (
+        warnings.catch_warnings(record=True) as caught,
+        _progress(description or "", quiet or description is None) as update,
+    ):
+        warnings.simplefilter("always")
+        yield _Run(update, caught)
+
+
+def _report_warnings(messages: Iterable[str], quiet: bool, kind: str = "warning") -> None:
     if quiet:
         return
     for text in messages:
@@ -276,6 +298,15 @@ def _load(case_file: Path | None, sets: list[str] | None) -> Case:
     from pamdyn.config import load_case
 
     return load_case(case_file, overrides=sets or ())
+
+
+def _prepare(
+    fmt: list[str] | None, case_file: Path | None, sets: list[str] | None, out: Path
+) -> tuple[tuple[str, ...], Case, Path]:
+    """Check the figure formats, load the case with its overrides, create ``--out``."""
+    formats = _formats(fmt)
+    case = _load(case_file, sets)
+    return formats, case, _out_dir(out)
 
 
 def _scalar(value: Any) -> float:
@@ -367,6 +398,58 @@ def _print_json(document: Any) -> None:
     from pamdyn.io import to_jsonable
 
     typer.echo(json.dumps(to_jsonable(document), indent=2, ensure_ascii=False))
+
+
+def _case_result(
+    case: Case,
+    analysis: str,
+    summary: dict[str, Any],
+    messages: list[str],
+    notes: list[str] | None = None,
+) -> dict[str, Any]:
+    """Return the JSON document of an analysis of `case`: the case, then the results."""
+    document = _case_document(case)
+    document["analysis"] = analysis
+    document["summary"] = summary
+    document["warnings"] = messages
+    if notes is not None:
+        document["notes"] = notes
+    return document
+
+
+def _finish(
+    document: dict[str, Any],
+    files: Iterable[Path],
+    json_path: Path | None,
+    *,
+    json_: bool,
+    quiet: bool,
+    lines: Callable[[], Iterable[str]],
+    messages: Iterable[str],
+    notes: Iterable[str] = (),
+    footer: Iterable[str] = (),
+) -> None:
+    """Write the results document and report: the shared last steps of every analysis.
+
+    Writes `document` to `json_path` (if given) with ``files`` listing `files` and the
+    JSON file itself; prints the document with ``--json``, or else (unless `quiet`)
+    the summary `lines`, a "wrote" line per file and `footer`; then the warnings and
+    notes, one line each on stderr (unless `quiet`).
+    """
+    files = list(files)
+    if json_path is not None:
+        from pamdyn import io
+
+        files.append(json_path)
+        document["files"] = [str(f) for f in files]
+        io.write_json(json_path, document)
+    if json_:
+        _print_json(document)
+    elif not quiet:
+        for line in [*lines(), *(f"  wrote {f}" for f in files), *footer]:
+            typer.echo(line)
+    _report_warnings(messages, quiet)
+    _report_warnings(notes, quiet, kind="note")
 
 
 def _show_case(case: Case, console: Console) -> None:
@@ -499,21 +582,16 @@ def simulate(
     its phase portrait (time_response.png and/or .svg).
     """
     with _handled(debug):
-        formats = _formats(fmt)
-        case = _load(case_file, set_)
-        outdir = _out_dir(out)
+        formats, case, outdir = _prepare(fmt, case_file, set_, out)
         sim = case.simulation
-        with _record_warnings() as caught, _progress("integrating the time response", quiet):
-            warnings.simplefilter("always")
+        with _analysis("integrating the time response", quiet) as run:
             result = _integrate(case)
             mms = _mms(case, result) if sim.mms is not None else None
-        messages = _unique([*case.warnings, *(str(w.message) for w in caught)])
-        document = _case_document(case)
-        document["analysis"] = "simulate"
-        document["summary"] = {"numerical": _time_summary(result, case)}
+        messages = run.messages(case.warnings)
+        summary = {"numerical": _time_summary(result, case)}
         if mms is not None:
-            document["summary"]["mms"] = _time_summary(mms, case)
-        document["warnings"] = messages
+            summary["mms"] = _time_summary(mms, case)
+        document = _case_result(case, "simulate", summary, messages)
         from pamdyn import io
 
         columns: dict[str, Any] = {
@@ -538,14 +616,10 @@ def simulate(
         ]
         if not no_plot:
             files += _time_figure(result, mms, outdir / "time_response", formats, case, set_)
-        files.append(outdir / "time_response.json")
-        document["files"] = [str(f) for f in files]
-        io.write_json(outdir / "time_response.json", document)
-        if json_:
-            _print_json(document)
-        elif not quiet:
-            _print_time_summary(document["summary"], files)
-        _report_warnings(messages, quiet)
+        _finish(
+            document, files, outdir / "time_response.json", json_=json_, quiet=quiet,
+            lines=lambda: _time_lines(summary), messages=messages,
+        )  # fmt: skip
 
 
 def _integrate(case: Case) -> Any:
@@ -682,21 +756,19 @@ def _time_figure(
     return _save_figure(draw, stem, formats, title, figsize=(11, 4.2), ncols=2)
 
 
-def _print_time_summary(summary: dict[str, Any], files: list[Path]) -> None:
+def _time_lines(summary: dict[str, Any]) -> list[str]:
     from pamdyn.units import format_quantity
 
     def mm(entry: dict[str, Any]) -> str:
         return format_quantity(entry["value"], "mm", si="m")
 
-    for part in summary.values():
-        typer.echo(
-            f"{part['method']}: {part['samples']} samples to "
-            f"t = {format_quantity(part['t_end']['value'], 's')}; over {part['window']}: "
-            f"mean {mm(part['mean'])}, amplitude {mm(part['amplitude'])} "
-            f"(min {mm(part['minimum'])}, max {mm(part['maximum'])})"
-        )
-    for f in files:
-        typer.echo(f"  wrote {f}")
+    return [
+        f"{part['method']}: {part['samples']} samples to "
+        f"t = {format_quantity(part['t_end']['value'], 's')}; over {part['window']}: "
+        f"mean {mm(part['mean'])}, amplitude {mm(part['amplitude'])} "
+        f"(min {mm(part['minimum'])}, max {mm(part['maximum'])})"
+        for part in summary.values()
+    ]
 
 
 @app.command(
@@ -729,14 +801,11 @@ def steady(
     state only the JSON is written.
     """
     with _handled(debug):
-        formats = _formats(fmt)
-        case = _load(case_file, set_)
-        outdir = _out_dir(out)
+        formats, case, outdir = _prepare(fmt, case_file, set_, out)
         opts = case.values["steady"]
         from pamdyn.steady import STATUS_MESSAGES, steady_state_physical
 
-        with _record_warnings() as caught, _progress("harmonic balance", quiet):
-            warnings.simplefilter("always")
+        with _analysis("harmonic balance", quiet) as run:
             state = steady_state_physical(
                 case.system,
                 case.pressure,
@@ -745,7 +814,7 @@ def steady(
                 max_harmonics=opts["max_harmonics"],
                 linear_fraction=opts["linear_fraction"],
             )
-        messages = _unique([*case.warnings, *(str(w.message) for w in caught)])
+        messages = run.messages(case.warnings)
         L = float(case.oscillator().length)
         status = int(_scalar(state.status))
         summary: dict[str, Any] = {
@@ -768,10 +837,7 @@ def steady(
         for flag in ("swing_exceeds_lmax", "negative_pressure", "beyond_linear_range"):
             value = getattr(state, flag)
             summary[flag] = None if value is None else bool(_scalar(value))
-        document = _case_document(case)
-        document["analysis"] = "steady"
-        document["summary"] = summary
-        document["warnings"] = messages
+        document = _case_result(case, "steady", summary, messages)
         from pamdyn import io
 
         period = float(case.pressure.period)
@@ -800,16 +866,10 @@ def steady(
             ]
         if not no_plot and has_state:
             files += _steady_figure(state, outdir / "steady_state", formats, case, set_)
-        files.append(outdir / "steady_state.json")
-        document["files"] = [str(f) for f in files]
-        io.write_json(outdir / "steady_state.json", document)
-        if json_:
-            _print_json(document)
-        elif not quiet:
-            typer.echo(_steady_line(summary))
-            for f in files:
-                typer.echo(f"  wrote {f}")
-        _report_warnings(messages, quiet)
+        _finish(
+            document, files, outdir / "steady_state.json", json_=json_, quiet=quiet,
+            lines=lambda: [_steady_line(summary)], messages=messages,
+        )  # fmt: skip
 
 
 def _steady_line(summary: dict[str, Any]) -> str:
@@ -872,9 +932,7 @@ def response(
     unstable bands in Hz, peak, notes) and the curve, frequency_response.png.
     """
     with _handled(debug):
-        formats = _formats(fmt)
-        case = _load(case_file, set_)
-        outdir = _out_dir(out)
+        formats, case, outdir = _prepare(fmt, case_file, set_, out)
         opts = case.values["response"]
         osc = case.oscillator()
         if "frequency_range" in opts:
@@ -884,8 +942,7 @@ def response(
             ratio_range = opts["ratio_range"]
         from pamdyn.response import frequency_response
 
-        with _record_warnings() as caught, _progress("frequency response", quiet):
-            warnings.simplefilter("always")
+        with _analysis("frequency response", quiet) as run:
             fr = frequency_response(
                 case.system,
                 mean=float(case.pressure.mean),
@@ -898,7 +955,7 @@ def response(
                 band_tol=opts["band_tol"],
                 mms=opts["mms"],
             )
-        messages = _unique([*case.warnings, *(str(w.message) for w in caught)])
+        messages = run.messages(case.warnings)
         notes = list(fr.notes)
         stable = (
             np.ones(fr.Omega.shape, dtype=bool) if fr.stable is None else np.asarray(fr.stable)
@@ -943,11 +1000,7 @@ def response(
                 "amplitude": _q(float(amp[j]) * 1e-3, "m"),
                 "mean": _q(float(fr.mean_mm[j]) * 1e-3, "m"),
             }
-        document = _case_document(case)
-        document["analysis"] = "response"
-        document["summary"] = summary
-        document["warnings"] = messages
-        document["notes"] = notes
+        document = _case_result(case, "response", summary, messages, notes)
         from pamdyn import io
 
         files = [
@@ -969,15 +1022,10 @@ def response(
         ]
         if not no_plot:
             files += _response_figure(fr, outdir / "frequency_response", formats, case, set_)
-        files.append(outdir / "frequency_response.json")
-        document["files"] = [str(f) for f in files]
-        io.write_json(outdir / "frequency_response.json", document)
-        if json_:
-            _print_json(document)
-        elif not quiet:
-            _print_response_summary(summary, files)
-        _report_warnings(messages, quiet)
-        _report_warnings(notes, quiet, kind="note")
+        _finish(
+            document, files, outdir / "frequency_response.json", json_=json_, quiet=quiet,
+            lines=lambda: _response_lines(summary), messages=messages, notes=notes,
+        )  # fmt: skip
 
 
 def _response_figure(
@@ -992,7 +1040,7 @@ def _response_figure(
     return _save_figure(draw, stem, formats, _figure_title(case, sets), figsize=(8, 5))
 
 
-def _print_response_summary(summary: dict[str, Any], files: list[Path]) -> None:
+def _response_lines(summary: dict[str, Any]) -> list[str]:
     from pamdyn.units import format_quantity
 
     lo, hi = summary["frequency_range"]["value"]
@@ -1013,9 +1061,7 @@ def _print_response_summary(summary: dict[str, Any], files: list[Path]) -> None:
             f"  unstable (no steady state) from {format_quantity(band['lower']['value'], 'Hz')} "
             f"to {format_quantity(band['upper']['value'], 'Hz')}"
         )
-    lines += [f"  wrote {f}" for f in files]
-    for line in lines:
-        typer.echo(line)
+    return lines
 
 
 @app.command(
@@ -1048,9 +1094,7 @@ def stability(
     stability_chart.json (summary) and the chart, stability_chart.png.
     """
     with _handled(debug):
-        formats = _formats(fmt)
-        case = _load(case_file, set_)
-        outdir = _out_dir(out)
+        formats, case, outdir = _prepare(fmt, case_file, set_, out)
         opts = case.values["stability"]
         axes = {}
         for axis in ("x", "y"):
@@ -1065,8 +1109,7 @@ def stability(
         )
         from pamdyn.charts import CHART_PARAMETERS, stability_chart
 
-        with _record_warnings() as caught, _progress("Floquet stability chart", quiet):
-            warnings.simplefilter("always")
+        with _analysis("Floquet stability chart", quiet) as run:
             chart = stability_chart(
                 case.system,
                 x=axes["x"],
@@ -1079,7 +1122,7 @@ def stability(
                 rtol=opts["rtol"],
                 mms_orders=opts["mms_orders"],
             )
-        messages = _unique([*case.warnings, *(str(w.message) for w in caught)])
+        messages = run.messages(case.warnings)
         notes = [n for n in chart.notes if n not in messages]
         dataset = chart.to_xarray()
         xs, xlabel = chart.display("x")
@@ -1100,11 +1143,7 @@ def stability(
             },
             "message": chart.floquet.message,
         }  # fmt: skip
-        document = _case_document(case)
-        document["analysis"] = "stability"
-        document["summary"] = summary
-        document["warnings"] = messages
-        document["notes"] = notes
+        document = _case_result(case, "stability", summary, messages, notes)
         from pamdyn import io
 
         X, Y = np.meshgrid(xs, ys)
@@ -1126,20 +1165,14 @@ def stability(
         ]
         if not no_plot:
             files += _stability_figure(chart, outdir / "stability_chart", formats, case, set_)
-        files.append(outdir / "stability_chart.json")
-        document["files"] = [str(f) for f in files]
-        io.write_json(outdir / "stability_chart.json", document)
-        if json_:
-            _print_json(document)
-        elif not quiet:
-            typer.echo(
-                f"stability chart: {ys.size} x {xs.size} points over {xlabel} and {ylabel}; "
-                f"{100 * chart.unstable_fraction:.3g} % unstable; {chart.floquet.message}"
-            )
-            for f in files:
-                typer.echo(f"  wrote {f}")
-        _report_warnings(messages, quiet)
-        _report_warnings(notes, quiet, kind="note")
+        line = (
+            f"stability chart: {ys.size} x {xs.size} points over {xlabel} and {ylabel}; "
+            f"{100 * chart.unstable_fraction:.3g} % unstable; {chart.floquet.message}"
+        )
+        _finish(
+            document, files, outdir / "stability_chart.json", json_=json_, quiet=quiet,
+            lines=lambda: [line], messages=messages, notes=notes,
+        )  # fmt: skip
 
 
 def _stability_figure(
@@ -1232,11 +1265,7 @@ def sweep(
         target = outdir / f"{sweep_file.stem}.nc"
         from pamdyn.sweep import run_sweep
 
-        with (
-            _record_warnings() as caught,
-            _progress(f"sweep of {spec.n_points} points", quiet) as update,
-        ):
-            warnings.simplefilter("always")
+        with _analysis(f"sweep of {spec.n_points} points", quiet) as run:
             try:
                 dataset = run_sweep(
                     spec,
@@ -1244,14 +1273,14 @@ def sweep(
                     executor=executor,
                     resume=resume,
                     overwrite=overwrite,
-                    progress=update,
+                    progress=run.update,
                 )
             except FileExistsError as exc:
                 raise _BadInputError(
                     f"{target} already exists: pass --resume to continue that sweep or "
                     "--overwrite to start again"
                 ) from exc
-        messages = _unique([str(w.message) for w in caught])
+        messages = run.messages()
         status = np.asarray(dataset["status"].values).reshape(-1)
         variables = {
             name: {
@@ -1278,8 +1307,6 @@ def sweep(
                 for name, c in dataset.coords.items()
             },
         }
-        from pamdyn import io
-
         document = {
             "source": str(sweep_file),
             "overrides": list(set_ or ()),
@@ -1287,20 +1314,15 @@ def sweep(
             "summary": summary,
             "warnings": messages,
         }
-        summary_path = target.with_suffix(".json")
-        document["files"] = [str(target), str(summary_path)]
-        io.write_json(summary_path, document)
-        if json_:
-            _print_json(document)
-        elif not quiet:
-            counts = ", ".join(f"{n} {k}" for k, n in summary["status_counts"].items())
-            typer.echo(
-                f"sweep: {spec.n_points} points in {spec.n_chunks} chunks, outputs "
-                f"{', '.join(spec.outputs)}; {counts}"
-            )
-            for f in document["files"]:
-                typer.echo(f"  wrote {f}")
-        _report_warnings(messages, quiet)
+        counts = ", ".join(f"{n} {k}" for k, n in summary["status_counts"].items())
+        line = (
+            f"sweep: {spec.n_points} points in {spec.n_chunks} chunks, outputs "
+            f"{', '.join(spec.outputs)}; {counts}"
+        )
+        _finish(
+            document, [target], target.with_suffix(".json"), json_=json_, quiet=quiet,
+            lines=lambda: [line], messages=messages,
+        )  # fmt: skip
 
 
 @app.command(
@@ -1381,8 +1403,7 @@ def fit(
         outdir = _out_dir(out)
         from pamdyn.calibration import fit_muscle_csv
 
-        with _record_warnings() as caught:
-            warnings.simplefilter("always")
+        with _analysis(None, quiet) as run:
             result = fit_muscle_csv(
                 data_file,
                 lmax=lmax_m,
@@ -1390,7 +1411,7 @@ def fit(
                 convention=convention,  # type: ignore[arg-type]
                 level=level,
             )
-        messages = _unique([str(w.message) for w in caught])
+        messages = run.messages()
         from pamdyn import io
 
         document: dict[str, Any] = {
@@ -1403,16 +1424,10 @@ def fit(
         files = [io.write_text(outdir / "muscle.toml", result.to_case_fragment())]
         if not no_plot:
             files += _fit_figure(result, outdir / "muscle_fit", formats)
-        files.append(outdir / "muscle_fit.json")
-        document["files"] = [str(f) for f in files]
-        io.write_json(outdir / "muscle_fit.json", document)
-        if json_:
-            _print_json(document)
-        elif not quiet:
-            typer.echo(result.summary())
-            for f in files:
-                typer.echo(f"  wrote {f}")
-        _report_warnings(messages, quiet)
+        _finish(
+            document, files, outdir / "muscle_fit.json", json_=json_, quiet=quiet,
+            lines=lambda: [result.summary()], messages=messages,
+        )  # fmt: skip
 
 
 def _fit_figure(result: Any, stem: Path, formats: tuple[str, ...]) -> list[Path]:
@@ -1452,14 +1467,13 @@ def reproduce(
         outdir = _out_dir(out)
         from pamdyn.reproduce import run_reproduction
 
-        with _record_warnings() as caught, _progress("reproducing Table 2", quiet) as update:
-            warnings.simplefilter("always")
+        with _analysis("reproducing Table 2", quiet) as run:
 
             def step(description: str, fraction: float) -> None:
-                update(round(100.0 * fraction), 100, f"{description} (%)")
+                run.update(round(100.0 * fraction), 100, f"{description} (%)")
 
             result = run_reproduction(outdir, progress=step)
-        messages = _unique([str(w.message) for w in caught])
+        messages = run.messages()
         document = {
             "analysis": "reproduce",
             "out_dir": str(result.out_dir),
@@ -1469,16 +1483,11 @@ def reproduce(
             "table": result.table,
             "warnings": messages,
         }
-        if json_:
-            _print_json(document)
-        elif not quiet:
-            typer.echo(result.table)
-            for text in result.unavailable:
-                typer.echo(f"not available: {text}")
-            for f in result.files:
-                typer.echo(f"  wrote {f}")
-            typer.echo(f"done in {result.elapsed_s:.3g} s")
-        _report_warnings(messages, quiet)
+        _finish(
+            document, result.files, None, json_=json_, quiet=quiet,
+            lines=lambda: [result.table, *(f"not available: {t}" for t in result.unavailable)],
+            messages=messages, footer=[f"done in {result.elapsed_s:.3g} s"],
+        )  # fmt: skip
 
 
 def main(argv: list[str] | None = None) -> None:
