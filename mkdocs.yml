@@ -1,6 +1,5 @@
 site_name: pamdyn
 site_description: Dynamic analysis of pneumatic-artificial-muscle driven oscillators
-repo_url: ""
 docs_dir: docs
 site_dir: build/site
 strict: true

@@ -84,9 +84,22 @@ def _run_page(docs_dir: pathlib.Path, page: str) -> list[tuple[str, list[str], l
     return out
 
 
+PYGMENTS_CSS = "css/pygments.css"
+
+
+def on_config(config: Any) -> Any:
+    """Add the syntax-highlighting style sheet (generated in `on_files`)."""
+    config["extra_css"].append(PYGMENTS_CSS)
+    return config
+
+
 def on_files(files: Any, config: Any) -> Any:
     """Execute the pages' code and register the figures as generated files."""
     from mkdocs.structure.files import File
+    from pygments.formatters import HtmlFormatter
+
+    css = HtmlFormatter(style="default").get_style_defs(".highlight")
+    files.append(File.generated(config, PYGMENTS_CSS, content=css))
 
     docs_dir = pathlib.Path(config["docs_dir"])
     _RESULTS.clear()
@@ -104,9 +117,8 @@ def on_files(files: Any, config: Any) -> Any:
 def on_page_markdown(markdown: str, page: Any, config: Any, files: Any) -> str:
     """Insert each executed block's printed output and figures under it."""
     src = page.file.src_uri
-    strip = markdown.replace("```python no-exec\n", "```python\n")
     if src not in _RESULTS:
-        return strip
+        return markdown.replace("```python no-exec\n", "```python\n")
     results = iter(_RESULTS[src])
     here = posixpath.dirname(src)
 
