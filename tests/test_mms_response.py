@@ -165,6 +165,8 @@ def test_family_broadcasts() -> None:
     ({"resonance": "simple", "tau_end": 1.0, "initial": "rest", "slow_initial": (1, 0)},
      "slow_initial"),
     ({"resonance": "simple", "tau_end": 1.0, "slow_initial": (-1.0, 0.0)}, "a0"),
+    # was silently truncated to 2 samples per period; simulate() rejects it too
+    ({"resonance": "simple", "tau_end": 1.0, "samples_per_period": 2.5}, "samples_per_period"),
 ])  # fmt: skip
 def test_bad_arguments_raise(kwargs: dict[str, object], match: str) -> None:
     resonance = kwargs.pop("resonance")

@@ -210,9 +210,7 @@ def mms_response(
     shape = osc.shape
     if tau is None:
         stop = _timegrid.end_time(tau_end, periods, osc.period, "tau_end")
-        spp = int(_validate.positive("samples_per_period", samples_per_period))
-        n = max(2, int(np.ceil(stop / float(np.min(np.asarray(osc.period))) * spp)) + 1)
-        t_nd = np.linspace(0.0, stop, n)
+        t_nd = _timegrid.sample_grid(stop, osc.period, samples_per_period)
     else:
         if tau_end is not None or periods is not None:
             raise ValueError("give `tau` or one of `tau_end`/`periods`, not both.")
@@ -228,9 +226,8 @@ def mms_response(
         q0 = np.broadcast_to(np.asarray(a0) * np.sin(g0), shape)
         label = f"a0={float(np.ravel(a0)[0])!r}, gamma0={float(np.ravel(g0)[0])!r} rad"
     else:
-        x_eq = np.broadcast_to(np.asarray(osc.static_offset) * L, shape).astype(np.float64)
-        label, x0_m, v0_m = _timegrid.initial_state(initial, x_eq)  # type: ignore[arg-type]
-        p0, q0 = _match_initial(flow, np.asarray(x0_m / L), np.asarray(v0_m / (L * w0)))
+        label, x0, v0 = _timegrid.eq7_initial_state(osc, initial)  # type: ignore[arg-type]
+        p0, q0 = _match_initial(flow, x0, v0)
     p, q = flow.solve(t_nd, p0, q0)
     x, v = _reconstruct(flow, t_nd, p, q)
     out = MMSResponse(
