@@ -47,7 +47,7 @@ import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -235,6 +235,13 @@ def _lack_of_fit(P: _FloatArray, x: _FloatArray, F: _FloatArray, sse: float) -> 
         dof_model=d1,
         dof_residual=d2,
         degree=degree,
+    )
+
+
+def _muscle_of(theta: _FloatArray, lmax: float) -> QuadraticPressureMuscle:
+    """Return the muscle whose constants are the columns (c1, c2, c3, d1, d2) of `theta`."""
+    return QuadraticPressureMuscle(
+        c1=theta[:, 0], c2=theta[:, 1], c3=theta[:, 2], d1=theta[:, 3], d2=theta[:, 4], lmax=lmax
     )
 
 
@@ -459,9 +466,8 @@ class MuscleFit:
 
         See `sample_constants`; the muscle broadcasts like any array-valued one.
         """
-        s = self.sample_constants(n, seed=seed, distribution=distribution)
-        return QuadraticPressureMuscle(
-            c1=s[:, 0], c2=s[:, 1], c3=s[:, 2], d1=s[:, 3], d2=s[:, 4], lmax=self.lmax
+        return _muscle_of(
+            self.sample_constants(n, seed=seed, distribution=distribution), self.lmax
         )
 
     # ------------------------------------------------------------------ output
@@ -1374,6 +1380,17 @@ _STEADY_FLAGS = (
 )
 
 
+def _recorded(
+    caught: list[warnings.WarningMessage], fn: Any, *calls: tuple[Any, ...]
+) -> list[Any]:
+    """Return ``[fn(*args) for args in calls]``, appending the warnings raised to `caught`."""
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        out = [fn(*args) for args in calls]
+    caught += rec
+    return out
+
+
 def _have(module: str) -> bool:
     try:
         return importlib.util.find_spec(module) is not None
@@ -1495,27 +1512,13 @@ def propagate_uncertainty(
             f"{xd.min() * 1e3:.4g} to {xd.max() * 1e3:.4g} mm: Eq. (2) is extrapolated"
         )
     theta = fit.sample_constants(n, seed=seed, distribution=distribution)
-    muscles = QuadraticPressureMuscle(
-        c1=theta[:, 0],
-        c2=theta[:, 1],
-        c3=theta[:, 2],
-        d1=theta[:, 3],
-        d2=theta[:, 4],
-        lmax=fit.lmax,
-    )
+    muscles = _muscle_of(theta, fit.lmax)
     family = dataclasses.replace(system, muscle=muscles)
     K = np.asarray(family.mean_effective_stiffness(pressure))
     ok = K > 0
     n_bad = int(n - np.count_nonzero(ok))
     idx = np.flatnonzero(ok)
-    good_muscle = QuadraticPressureMuscle(
-        c1=theta[idx, 0],
-        c2=theta[idx, 1],
-        c3=theta[idx, 2],
-        d1=theta[idx, 3],
-        d2=theta[idx, 4],
-        lmax=fit.lmax,
-    )
+    good_muscle = _muscle_of(theta[idx], fit.lmax)
     good = dataclasses.replace(system, muscle=good_muscle)
     if hold == "frequency":
         p_nom = pressure
@@ -1551,11 +1554,9 @@ def propagate_uncertainty(
         if _have("pamdyn.steady"):
             from pamdyn import steady
 
-            with warnings.catch_warnings(record=True) as rec:
-                warnings.simplefilter("always")
-                s_nom = steady.steady_state_physical(nominal, p_nom)
-                s_good = steady.steady_state_physical(good, p_good)
-            caught += rec
+            s_nom, s_good = _recorded(
+                caught, steady.steady_state_physical, (nominal, p_nom), (good, p_good)
+            )
             amp_q = _summarise(
                 "amplitude",
                 "m",
@@ -1577,13 +1578,10 @@ def propagate_uncertainty(
             from pamdyn import floquet
             from pamdyn.oscillator import NondimensionalOscillator
 
-            with warnings.catch_warnings(record=True) as rec:
-                warnings.simplefilter("always")
-                o_nom = NondimensionalOscillator.from_system(nominal, p_nom)
-                o_good = NondimensionalOscillator.from_system(good, p_good)
-                f_nom = floquet.floquet_analysis(o_nom)
-                f_good = floquet.floquet_analysis(o_good)
-            caught += rec
+            o_nom, o_good = _recorded(
+                caught, NondimensionalOscillator.from_system, (nominal, p_nom), (good, p_good)
+            )
+            f_nom, f_good = _recorded(caught, floquet.floquet_analysis, (o_nom,), (o_good,))
             rho = np.asarray(f_good.max_abs_multiplier, dtype=np.float64).reshape(-1)
             mult_q = _summarise(
                 "max_abs_multiplier",
