@@ -70,6 +70,17 @@ def oscillator(resonance: str, point: dict[str, float]) -> NondimensionalOscilla
     )
 
 
+def coded_basis(
+    resonance: str, osc: NondimensionalOscillator, variant: str, tau: float
+) -> tuple[np.ndarray, ...]:
+    """The coded P, Q, R and their tau-derivatives of `resonance` at one instant."""
+    fo = effective_forcing(osc, variant)
+    return tuple(MODULES[resonance].basis(
+        np.asarray(tau), np.asarray(osc.Omega), np.asarray(osc.eps), np.asarray(osc.p1),
+        np.asarray(osc.p2), np.asarray(fo.c0), np.asarray(fo.c1), np.asarray(fo.c2),
+    ))  # fmt: skip
+
+
 CASES = [
     pytest.param(r, v, i, id=f"{r}-{v}-{i}")
     for r in ("simple", "principal")
@@ -119,10 +130,7 @@ def test_reconstruction_equals_derivation(resonance: str, variant: str, index: i
     n = 1 if resonance == "simple" else 2
     W = float(osc.Omega)
     tau = n * point["theta"] / W  # theta = Omega tau / n
-    P, Q, R, *_ = MODULES[resonance].basis(
-        np.asarray(tau), np.asarray(W), np.asarray(osc.eps), np.asarray(osc.p1),
-        np.asarray(osc.p2), np.asarray(fo.c0), np.asarray(fo.c1), np.asarray(fo.c2),
-    )  # fmt: skip
+    P, Q, R, *_ = coded_basis(resonance, osc, variant, tau)
     coded = float(fo.offset) + float(P) * point["p"] + float(Q) * point["q"] + float(R)
     assert coded == pytest.approx(float(d.x.subs(vals)), rel=1e-12, abs=1e-14)
 
@@ -138,13 +146,8 @@ def test_basis_derivatives_equal_symbolic_derivative(resonance: str, index: int)
     th = d.symbols["theta"]
     n = 1 if resonance == "simple" else 2
     osc = oscillator(resonance, point)
-    fo = effective_forcing(osc, "offset")
     W = float(osc.Omega)
-    _, _, _, dP, dQ, dR = MODULES[resonance].basis(
-        np.asarray(n * point["theta"] / W), np.asarray(W), np.asarray(osc.eps),
-        np.asarray(osc.p1), np.asarray(osc.p2), np.asarray(fo.c0), np.asarray(fo.c1),
-        np.asarray(fo.c2),
-    )  # fmt: skip
+    _, _, _, dP, dQ, dR = coded_basis(resonance, osc, "offset", n * point["theta"] / W)
     coded = float(dP) * point["p"] + float(dQ) * point["q"] + float(dR)
     reference = float(sp.diff(d.x, th).subs(vals)) * W / n  # d/dtau = (Omega/n) d/dtheta
     assert coded == pytest.approx(reference, rel=1e-12, abs=1e-14)
