@@ -9,7 +9,7 @@
 2. The validation page lists exactly the checks that ``scripts/make_validation_page.py``
    runs now, and every check passes (slow: it reruns them all).
 3. The documentation site builds with ``mkdocs build --strict`` (slow; skipped if MkDocs is
-   not installed).
+   not installed, or if ``PAMDYN_DOCS_BUILT=1`` says that CI has just built it).
 """
 
 from __future__ import annotations
@@ -308,6 +308,9 @@ def test_validation_page_is_current_and_every_check_passes(recwarn):
 
 @pytest.mark.slow
 @pytest.mark.skipif(importlib.util.find_spec("mkdocs") is None, reason="mkdocs not installed")
+@pytest.mark.skipif(
+    os.environ.get("PAMDYN_DOCS_BUILT") == "1", reason="CI built the docs already (.ci/run)"
+)
 def test_docs_build_strict(tmp_path):
     out = subprocess.run(
         [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path)],
