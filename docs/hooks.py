@@ -134,3 +134,16 @@ def on_page_markdown(markdown: str, page: Any, config: Any, files: Any) -> str:
         return m[0] + extra
 
     return FENCE.sub(insert, markdown).replace("```python no-exec\n", "```python\n")
+
+
+RST_ROLE = re.compile(r":(?:math|meth|func|class|attr|mod|obj|data):(?=<code>)")
+
+
+def on_page_content(html: str, page: Any, config: Any, files: Any) -> str:
+    """Tidy reStructuredText leftovers of the docstrings (roles, ``.. math::``).
+
+    The docstrings are numpydoc with Sphinx roles; mkdocstrings renders their content
+    as code, so the role names are dropped and LaTeX is shown as source.
+    """
+    html = RST_ROLE.sub("", html)
+    return html.replace("<p>.. math::</p>\n", "")
