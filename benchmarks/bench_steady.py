@@ -15,10 +15,9 @@ import time
 import warnings
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from pamdyn import ModelValidityWarning, NondimensionalOscillator, PAMSystem, simulate
-from pamdyn.steady import periodic_steady_state
+from pamdyn.steady import periodic_steady_state, shooting_steady_state
 
 
 def best_of(fn, repeat=5):
@@ -45,38 +44,13 @@ def family(n, seed=0):
         return NondimensionalOscillator.from_system(system, p)
 
 
-def shooting_one(e, z, a, b, F0, F1, W, rtol=1e-12):
-    """Baseline: periodic orbit by shooting, mean by quadrature, extremes by events."""
-    T = 2 * np.pi / W
-
-    def flow(t, y):
-        k = 1 + a * np.sin(W * t) + b * np.cos(2 * W * t)
-        Y = y.reshape(3, 2)
-        out = np.empty_like(Y)
-        out[:, 0] = Y[:, 1]
-        out[:, 1] = -2 * z * Y[:, 1] - k * Y[:, 0]
-        out[2, 1] += F0 + F1 * np.sin(W * t)
-        return out.ravel()
-
-    sol = solve_ivp(flow, (0, T), [1, 0, 0, 1, 0, 0], method="DOP853", rtol=rtol, atol=1e-15)
-    Y = sol.y[:, -1].reshape(3, 2)
-    y0 = np.linalg.solve(np.eye(2) - Y[:2].T, Y[2])
-
-    def rhs(t, y):
-        k = 1 + a * np.sin(W * t) + b * np.cos(2 * W * t)
-        return [y[1], F0 + F1 * np.sin(W * t) - 2 * z * y[1] - k * y[0], y[0]]
-
-    sol = solve_ivp(
-        rhs,
-        (0, T),
-        [y0[0], y0[1], 0.0],
-        method="DOP853",
-        rtol=rtol,
-        atol=1e-15,
-        events=lambda t, y: y[1],
-    )
-    xs = np.concatenate([sol.y_events[0][:, 0], [y0[0]]])
-    return sol.y[2, -1] / T, 0.5 * (xs.max() - xs.min())
+def first(osc, n):
+    """The first n points of a one-dimensional family."""
+    names = ("eps", "mu", "p1", "p2", "f1", "f2", "Omega", "omega0", "length")
+    fields = {k: np.broadcast_to(np.asarray(getattr(osc, k), float), osc.shape)[:n] for k in names}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ModelValidityWarning)
+        return NondimensionalOscillator(**fields)
 
 
 def bench_harmonic_balance(n=10_000, n_baseline=40):
@@ -84,24 +58,12 @@ def bench_harmonic_balance(n=10_000, n_baseline=40):
     periodic_steady_state(osc)  # warm-up (numba compile of the Floquet kernel)
     t_hb, s = best_of(lambda: periodic_steady_state(osc, check_stability=False))
     t_hbf, sf = best_of(lambda: periodic_steady_state(osc))
-    e = np.asarray(osc.eps)
-    args = [
-        np.broadcast_to(np.asarray(v, dtype=float), osc.shape)[:n_baseline]
-        for v in (
-            e + 0 * osc.Omega,
-            e * osc.mu,
-            e * osc.p1,
-            e * osc.p2,
-            e * osc.f1,
-            e * osc.f2,
-            osc.Omega,
-        )
-    ]
+    sub = first(osc, n_baseline)
     t0 = time.perf_counter()
-    ref = [shooting_one(*(float(a[j]) for a in args)) for j in range(n_baseline)]
+    ref = shooting_steady_state(sub)  # baseline: solve_ivp DOP853 per point
     t_shoot = (time.perf_counter() - t0) / n_baseline
-    ref_mean = np.array([r[0] for r in ref])
-    ref_amp = np.array([r[1] for r in ref])
+    ref_mean = ref.mean
+    ref_amp = ref.amplitude
     err_mean = np.max(np.abs(s.mean[:n_baseline] - ref_mean) / np.abs(ref_mean))
     err_amp = np.max(np.abs(s.amplitude[:n_baseline] - ref_amp) / ref_amp)
     rate = n / t_hb

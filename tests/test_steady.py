@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from scipy.integrate import solve_ivp
 
 from pamdyn import ModelValidityWarning, NondimensionalOscillator, PAMSystem, simulate
 from pamdyn.floquet import floquet_analysis
@@ -18,6 +17,7 @@ from pamdyn.steady import (
     STATUS_UNSTABLE,
     harmonic_balance,
     periodic_steady_state,
+    shooting_steady_state,
     steady_state_physical,
 )
 
@@ -27,49 +27,6 @@ def _table1(Omega, *, P0=7e3, Pm=30e3, mu=0.02):
     with pytest.warns(ModelValidityWarning) if Pm < P0 else contextlib.nullcontext():
         p = system.tuned_pressure(mean=Pm, amplitude=P0, frequency_ratio=Omega)
     return system, p, NondimensionalOscillator.from_system(system, p)
-
-
-def _shooting(osc, rtol=1e-12):
-    """Independent reference: periodic orbit by shooting with DOP853.
-
-    One period of the fundamental matrix and the particular solution gives the
-    monodromy M and b; the periodic start is (I - M)^-1 b (Eq. 7 is linear).  A second
-    integration from it carries the quadrature q' = x (exact mean = q(T)/T) and finds the
-    extremes as events v = 0.  Returns (mean, amplitude, periodicity residual).
-    """
-    e = float(osc.eps)
-    z, a, b = e * float(osc.mu), e * float(osc.p1), e * float(osc.p2)
-    F0, F1, W = e * float(osc.f1), e * float(osc.f2), float(osc.Omega)
-    T = 2 * np.pi / W
-
-    def flow(t, y):
-        k = 1 + a * np.sin(W * t) + b * np.cos(2 * W * t)
-        Y = y.reshape(3, 2)
-        out = np.empty_like(Y)
-        out[:, 0] = Y[:, 1]
-        out[:, 1] = -2 * z * Y[:, 1] - k * Y[:, 0]
-        out[2, 1] += F0 + F1 * np.sin(W * t)
-        return out.ravel()
-
-    sol = solve_ivp(flow, (0, T), [1, 0, 0, 1, 0, 0], method="DOP853", rtol=rtol, atol=1e-15)
-    Y = sol.y[:, -1].reshape(3, 2)
-    y0 = np.linalg.solve(np.eye(2) - Y[:2].T, Y[2])
-
-    def rhs(t, y):
-        k = 1 + a * np.sin(W * t) + b * np.cos(2 * W * t)
-        return [y[1], F0 + F1 * np.sin(W * t) - 2 * z * y[1] - k * y[0], y[0]]
-
-    sol = solve_ivp(
-        rhs,
-        (0, T),
-        [y0[0], y0[1], 0.0],
-        method="DOP853",
-        rtol=rtol,
-        atol=1e-15,
-        events=lambda t, y: y[1],
-    )
-    xs = np.concatenate([sol.y_events[0][:, 0], [y0[0]]])
-    return sol.y[2, -1] / T, 0.5 * (xs.max() - xs.min()), np.max(np.abs(sol.y[:2, -1] - y0))
 
 
 @pytest.mark.parametrize(
@@ -88,14 +45,34 @@ def _shooting(osc, rtol=1e-12):
 )
 def test_harmonic_balance_matches_shooting(Omega, P0, mu):
     # Source: a second numerical method, shooting with solve_ivp DOP853 at rtol 1e-12
-    # (see _shooting); required agreement 1e-10 relative in mean and amplitude.
+    # (pamdyn.steady.shooting_steady_state: one period of the fundamental matrix, the
+    # periodic start (I - M)^-1 b, then the mean by quadrature and the extremes as events);
+    # required agreement 1e-10 relative in mean and amplitude.
     _, _, osc = _table1(Omega, P0=P0, mu=mu)
     s = periodic_steady_state(osc)
     assert int(s.status) == STATUS_OK, s.message
-    mean, amp, residual = _shooting(osc)
+    shot = shooting_steady_state(osc)
+    mean, amp, residual = float(shot.mean), float(shot.amplitude), float(shot.residual)
     assert residual < 1e-12
     assert abs(float(s.mean) - mean) <= 1e-10 * abs(mean)
     assert abs(float(s.amplitude) - amp) <= 1e-10 * amp
+
+
+@pytest.mark.parametrize("Omega", [0.25, 1.0, 4.0])
+def test_shooting_reference_without_parametric_terms_gives_the_closed_form(Omega):
+    # Source: closed form (as below). Checks the shooting cross-check itself, family form:
+    # each point of a broadcast oscillator is shot separately.
+    eps, f1, f2 = 0.1, 0.134, -0.0073
+    mu = np.array([0.02, 0.5])
+    osc = NondimensionalOscillator(eps=eps, mu=mu, p1=0.0, p2=0.0, f1=f1, f2=f2, Omega=Omega)
+    shot = shooting_steady_state(osc)
+    amp = eps * abs(f2) / np.hypot(1 - Omega**2, 2 * eps * mu * Omega)
+    assert shot.amplitude.shape == (2,)
+    np.testing.assert_allclose(shot.mean, eps * f1, rtol=1e-11)
+    np.testing.assert_allclose(shot.amplitude, amp, rtol=1e-10)
+    assert np.all(shot.residual < 1e-12)
+    with pytest.raises(ValueError, match="read-only"):
+        shot.mean[0] = 0.0
 
 
 @pytest.mark.parametrize("Omega", [0.25, 0.9, 1.0, 1.7, 4.0])

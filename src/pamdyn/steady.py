@@ -62,9 +62,11 @@ __all__ = [
     "STATUS_SINGULAR",
     "STATUS_UNCHECKED",
     "STATUS_UNSTABLE",
+    "ShootingSteadyState",
     "SteadyState",
     "harmonic_balance",
     "periodic_steady_state",
+    "shooting_steady_state",
     "steady_state_physical",
 ]
 
@@ -843,4 +845,152 @@ def steady_state_physical(
     osc = NondimensionalOscillator.from_system(system, pressure, eps=eps, length=length)
     return periodic_steady_state(
         osc, system=system, pressure=pressure, lmax=system.muscle.lmax, **options
+    )
+
+
+# ------------------------------------------------------- independent cross-check
+@dataclass(frozen=True, slots=True, kw_only=True)
+class ShootingSteadyState:
+    r"""The periodic orbit of Eq. (7) of [1]_ found by shooting (`shooting_steady_state`).
+
+    Arrays have the shape of the oscillator's parameters; values are
+    nondimensional (units of the length scale, the x of Eq. 7).
+
+    Attributes
+    ----------
+    oscillator : NondimensionalOscillator
+        The inputs.
+    mean : ndarray
+        Time average over one period (exact quadrature :math:`q' = x`, q(T)/T).
+    amplitude : ndarray
+        :math:`(\max - \min)/2` over one period (extremes located as events
+        :math:`\dot x = 0`).
+    x0, v0 : ndarray
+        The periodic start :math:`x(0)`, :math:`dx/d\tau(0)`.
+    residual : ndarray
+        :math:`\max|y(T) - y(0)|` of the second integration (periodicity check).
+    rtol : float
+        Relative tolerance of the DOP853 integrations.
+    """
+
+    oscillator: NondimensionalOscillator
+    mean: _FloatArray
+    amplitude: _FloatArray
+    x0: _FloatArray
+    v0: _FloatArray
+    residual: _FloatArray
+    rtol: float
+
+
+def _shoot_one(point: tuple[float, ...], rtol: float) -> tuple[float, float, float, float, float]:
+    """Shoot one point ``(zeta, a, b, F0, F1, Omega)``: mean, amplitude, x0, v0, residual."""
+    from scipy.integrate import solve_ivp
+
+    z, a, b, F0, F1, W = point
+
+    T = 2 * np.pi / W
+
+    def flow(t: float, y: _FloatArray) -> _FloatArray:
+        k = 1 + a * np.sin(W * t) + b * np.cos(2 * W * t)  # Eq. (7)
+        Y = y.reshape(3, 2)
+        out = np.empty_like(Y)
+        out[:, 0] = Y[:, 1]
+        out[:, 1] = -2 * z * Y[:, 1] - k * Y[:, 0]
+        out[2, 1] += F0 + F1 * np.sin(W * t)  # Eq. (7)
+        return out.ravel()
+
+    sol = solve_ivp(flow, (0, T), [1, 0, 0, 1, 0, 0], method="DOP853", rtol=rtol, atol=1e-15)
+    Y = sol.y[:, -1].reshape(3, 2)
+    y0 = np.linalg.solve(np.eye(2) - Y[:2].T, Y[2])  # periodic start (I - M)^-1 b
+
+    def rhs(t: float, y: _FloatArray) -> list[float]:
+        k = 1 + a * np.sin(W * t) + b * np.cos(2 * W * t)  # Eq. (7)
+        return [y[1], F0 + F1 * np.sin(W * t) - 2 * z * y[1] - k * y[0], y[0]]
+
+    sol = solve_ivp(
+        rhs,
+        (0, T),
+        [y0[0], y0[1], 0.0],
+        method="DOP853",
+        rtol=rtol,
+        atol=1e-15,
+        events=lambda t, y: y[1],
+    )
+    xs = np.concatenate([sol.y_events[0][:, 0], [y0[0]]])
+    residual = float(np.max(np.abs(sol.y[:2, -1] - y0)))
+    mean = float(sol.y[2, -1] / T)
+    return mean, float(0.5 * (xs.max() - xs.min())), float(y0[0]), float(y0[1]), residual
+
+
+def shooting_steady_state(
+    oscillator: NondimensionalOscillator, *, rtol: float = 1e-12
+) -> ShootingSteadyState:
+    r"""Periodic orbit of Eq. (7) of [1]_ by shooting: the cross-check of harmonic balance.
+
+    An independent second method for `periodic_steady_state`, with nothing in
+    common with it but Eq. (7):
+
+    .. math::
+
+        \ddot x + 2\zeta\dot x + \left[1 + a\sin\Omega\tau + b\cos 2\Omega\tau\right]x
+        = F_0 + F_1\sin\Omega\tau .
+
+    Per point, one DOP853 integration (`scipy.integrate.solve_ivp`) over a
+    period :math:`T = 2\pi/\Omega` of the fundamental matrix and of the
+    particular solution from rest gives the monodromy matrix M and b; Eq. (7)
+    is linear, so the periodic start is the solution of the 2x2 linear system
+    :math:`(I - M)\,y_0 = b`.  A second integration from :math:`y_0` carries the
+    quadrature :math:`q' = x` (mean :math:`q(T)/T`) and finds the extremes as
+    events :math:`\dot x = 0`.  Slow (a Python loop over points): for tests and
+    benchmarks, not for sweeps.
+
+    Parameters
+    ----------
+    oscillator : NondimensionalOscillator
+        Coefficients; arrays broadcast (each point is shot separately).  The
+        stability of the orbit is not checked: where the trivial state is
+        unstable the orbit exists but is not reached.
+    rtol : float, optional
+        Relative tolerance of both integrations (absolute tolerance 1e-15);
+        default 1e-12.
+
+    Returns
+    -------
+    ShootingSteadyState
+        Mean, amplitude, periodic start and periodicity residual.
+
+    Examples
+    --------
+    >>> from pamdyn.steady import periodic_steady_state
+    >>> osc = NondimensionalOscillator(eps=0.1, mu=0.2, p1=0.5, p2=0.1, f1=1.0,
+    ...                                f2=0.5, Omega=1.3)
+    >>> shot = shooting_steady_state(osc)
+    >>> hb = periodic_steady_state(osc)
+    >>> bool(abs(shot.amplitude - hb.amplitude) < 1e-10 * hb.amplitude)
+    True
+    """
+    r = float(_validate.positive("rtol", rtol))
+    osc = oscillator
+    shape = osc.shape
+    e = np.broadcast_to(np.asarray(osc.eps, dtype=np.float64), shape)
+
+    def flat(v: Any) -> _FloatArray:
+        return np.broadcast_to(np.asarray(v, dtype=np.float64), shape).reshape(-1)
+
+    params = [
+        flat(v) for v in (e * osc.mu, e * osc.p1, e * osc.p2, e * osc.f1, e * osc.f2, osc.Omega)
+    ]
+    rows = [_shoot_one(tuple(float(p[j]) for p in params), r) for j in range(params[0].size)]
+    out = np.array(rows, dtype=np.float64).reshape((*shape, 5))
+    fields = [np.array(out[..., i]) for i in range(5)]  # copies, shape `shape`
+    _freeze(*fields)
+    mean, amplitude, x0, v0, residual = fields
+    return ShootingSteadyState(
+        oscillator=osc,
+        mean=mean,
+        amplitude=amplitude,
+        x0=x0,
+        v0=v0,
+        residual=residual,
+        rtol=r,
     )
