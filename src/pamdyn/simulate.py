@@ -339,10 +339,8 @@ def simulate_physical(
 
     Parameters
     ----------
-    system : PAMSystem
-        The physical system.
-    pressure : HarmonicPressure
-        The pressure input.
+    system, pressure : PAMSystem, HarmonicPressure
+        The physical system and its pressure input (arrays broadcast).
     t_end : float, optional
         End of the span in s.  Give this or `periods`.
     periods : float, optional
