@@ -178,6 +178,33 @@ def _check_int(name: str, value: int, minimum: int) -> int:
     return n
 
 
+def _result(
+    method: Literal["sobol", "morris"],
+    keys: tuple[str, ...],
+    res: Mapping[str, Any],
+    problem: Mapping[str, Any],
+    ranges: Mapping[str, tuple[float, float]],
+    X: np.ndarray,
+    *,
+    output: str,
+    units: str,
+    seed: int,
+    conf_level: float,
+) -> SensitivityResult:
+    """Collect the SALib indices `keys` of `res` into a `SensitivityResult`."""
+    return SensitivityResult(
+        method=method,
+        output=output,
+        units=units,
+        parameters=tuple(problem["names"]),
+        ranges={k: (float(a), float(b)) for k, (a, b) in ranges.items()},
+        indices={k: np.asarray(res[k], dtype=np.float64) for k in keys},
+        n_evaluations=int(X.shape[0]),
+        seed=seed,
+        conf_level=conf_level,
+    )
+
+
 def sobol_indices(
     function: Function,
     ranges: Mapping[str, tuple[float, float]],
@@ -242,19 +269,10 @@ def sobol_indices(
         print_to_console=False,
         seed=seed,
     )
-    return SensitivityResult(
-        method="sobol",
-        output=output,
-        units=units,
-        parameters=tuple(problem["names"]),
-        ranges={k: (float(a), float(b)) for k, (a, b) in ranges.items()},
-        indices={
-            k: np.asarray(res[k], dtype=np.float64) for k in ("S1", "S1_conf", "ST", "ST_conf")
-        },
-        n_evaluations=int(X.shape[0]),
-        seed=seed,
-        conf_level=conf_level,
-    )
+    return _result(
+        "sobol", ("S1", "S1_conf", "ST", "ST_conf"), res, problem, ranges, X,
+        output=output, units=units, seed=seed, conf_level=conf_level,
+    )  # fmt: skip
 
 
 def morris_indices(
@@ -309,20 +327,10 @@ def morris_indices(
         num_levels=p,
         seed=seed,
     )
-    return SensitivityResult(
-        method="morris",
-        output=output,
-        units=units,
-        parameters=tuple(problem["names"]),
-        ranges={k: (float(a), float(b)) for k, (a, b) in ranges.items()},
-        indices={
-            k: np.asarray(res[k], dtype=np.float64)
-            for k in ("mu", "mu_star", "mu_star_conf", "sigma")
-        },
-        n_evaluations=int(X.shape[0]),
-        seed=seed,
-        conf_level=conf_level,
-    )
+    return _result(
+        "morris", ("mu", "mu_star", "mu_star_conf", "sigma"), res, problem, ranges, X,
+        output=output, units=units, seed=seed, conf_level=conf_level,
+    )  # fmt: skip
 
 
 def sweep_sensitivity(
