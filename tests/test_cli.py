@@ -765,3 +765,96 @@ def test_version():
     result = run("--version")
     assert result.exit_code == 0
     assert result.stdout.strip() == f"pamdyn {pamdyn.__version__}"
+
+
+# ------------------------------------------------- shared last steps of the commands
+@pytest.mark.parametrize(
+    ("kind", "fragment"),
+    [("missing", "no such sweep file"), ("directory", "is a directory"), ("binary", "UTF-8")],
+)
+def test_unusable_sweep_files_exit_2_with_one_line(tmp_path, kind, fragment):
+    path = {"missing": tmp_path / "nope.toml", "directory": tmp_path, "binary": tmp_path / "b"}[
+        kind
+    ]
+    if kind == "binary":
+        path.write_bytes(b"\xff\xfe\x00bad")
+    result = run("sweep", path, "--out", tmp_path / "out", "--quiet")
+    assert result.exit_code == 2, result.output
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1
+    assert lines[0].startswith(f"pamdyn: error: {path}: ")
+    assert fragment in lines[0]
+
+
+def test_summary_names_every_file_written_with_the_json_last(tmp_path):
+    # the documented outputs of simulate (its docstring): CSV, the figure in each --format
+    # in the order given, then the JSON document, which lists the same files
+    result = run("simulate", *SMALL, "--out", tmp_path, "--format", "svg", "--format", "png")
+    assert result.exit_code == 0, result.output
+    wrote = [line for line in result.stdout.splitlines() if line.startswith("  wrote ")]
+    names = ["time_response.csv", "time_response.svg", "time_response.png", "time_response.json"]
+    assert wrote == [f"  wrote {tmp_path / n}" for n in names]
+    doc = json.loads((tmp_path / "time_response.json").read_text())
+    assert doc["files"] == [str(tmp_path / n) for n in names]
+    assert all((tmp_path / n).stat().st_size > 0 for n in names)
+
+
+def test_warnings_and_notes_are_one_line_each_and_quiet_keeps_them_in_the_json(tmp_path):
+    # P0 = 70 kPa > Pm = 30 kPa: the case warns that the pressure goes negative, and the
+    # chart notes where the first-order transition curves are not reliable
+    args = ["stability", *STABILITY_SMALL, "--set", "pressure.amplitude=70 kPa", "--no-plot"]
+    loud = run(*args, "--out", tmp_path / "loud")
+    assert loud.exit_code == 0, loud.output
+    lines = [line for line in loud.stderr.splitlines() if line.strip()]
+    warns = [line for line in lines if line.startswith("pamdyn: warning: ")]
+    notes = [line for line in lines if line.startswith("pamdyn: note: ")]
+    assert len(warns) + len(notes) == len(lines)
+    assert any("P0 exceeds the mean pressure" in line for line in warns)
+    assert notes
+    assert loud.stdout.splitlines()[0].startswith("stability chart: 4 x 5 points")
+    quiet = run(*args, "--out", tmp_path / "quiet", "--quiet")
+    assert quiet.exit_code == 0, quiet.output
+    assert quiet.stdout == ""
+    assert quiet.stderr == ""
+    doc = json.loads((tmp_path / "quiet" / "stability_chart.json").read_text())
+    assert [f"pamdyn: warning: {' '.join(w.split())}" for w in doc["warnings"]] == warns
+    assert [f"pamdyn: note: {' '.join(n.split())}" for n in doc["notes"]] == notes
+
+
+def test_reproduce_prints_table_unavailable_files_then_the_time(tmp_path, monkeypatch):
+    import pamdyn.reproduce as rep
+
+    def fake(out_dir, *, progress=None):
+        warnings.warn("a warning\n   over two lines", stacklevel=1)
+        (Path(out_dir) / "table2.csv").write_text("case\n1\n")
+        return rep.ReproductionResult(
+            out_dir=Path(out_dir),
+            files=(Path(out_dir) / "table2.csv",),
+            results=(),
+            table="case | mean\n   1 | 13.37",
+            unavailable=("figure 4",),
+            elapsed_s=1.5,
+        )
+
+    monkeypatch.setattr(rep, "run_reproduction", fake)
+    result = run("reproduce", "--out", tmp_path)
+    assert result.exit_code == 0, result.output
+    assert result.stdout.splitlines() == [
+        "case | mean",
+        "   1 | 13.37",
+        "not available: figure 4",
+        f"  wrote {tmp_path / 'table2.csv'}",
+        "done in 1.5 s",
+    ]
+    assert "pamdyn: warning: a warning over two lines" in result.stderr.splitlines()
+
+
+def test_fit_shows_no_progress_bar_and_prints_its_summary(tmp_path):
+    result = run("fit", SYNTHETIC, "--lmax", "74 mm", "--out", tmp_path, "--no-plot")
+    assert result.exit_code == 0, result.output
+    assert result.stderr == ""  # no warnings for the Table 1 synthetic data, no bar
+    assert result.stdout.startswith("Muscle constants of Eq. (2)")
+    assert result.stdout.splitlines()[-2:] == [
+        f"  wrote {tmp_path / 'muscle.toml'}",
+        f"  wrote {tmp_path / 'muscle_fit.json'}",
+    ]
