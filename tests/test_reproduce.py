@@ -169,6 +169,20 @@ def test_paper_figure_smoke(tmp_path: Path) -> None:
     plt.close("all")
 
 
+@pytest.mark.parametrize(
+    ("x_mm", "expected"),
+    [
+        ((10.0, 50.0, -30.0), "plotted swing max - min = 80 mm > lmax = 74 mm"),
+        ((10.0, 50.0, -20.0), ""),  # 70 mm: within the length
+    ],
+)
+def test_figure_panel_notes_a_swing_beyond_lmax(x_mm: tuple[float, ...], expected: str) -> None:
+    # the swing is max - min of the plotted x; lmax = 74 mm is Table 1's value
+    note = reproduce._swing_note(np.array(x_mm) * 1e-3, 0.074)
+    assert note.startswith(expected)
+    assert bool(note) == bool(expected)
+
+
 def test_paper_figure_needs_a_panel() -> None:
     from pamdyn.plotting.paper import plot_paper_figure
 

@@ -89,6 +89,18 @@ class _Row:
     v: Any
 
 
+def _swing_note(x_m: Any, lmax_m: float) -> str:
+    """Return a panel note if the plotted swing ``max - min`` of `x_m` (m) exceeds `lmax_m`."""
+    x = np.asarray(x_m, dtype=np.float64)
+    swing = float(np.max(x) - np.min(x))
+    if swing <= lmax_m:
+        return ""
+    return (
+        f"plotted swing max - min = {swing * 1e3:.0f} mm > lmax = {lmax_m * 1e3:.0f} mm: "
+        "outside the muscle's range"
+    )
+
+
 def _figure_panels(
     resonance: paper.Resonance, cases: tuple[int, ...]
 ) -> tuple[list[Any], list[str]]:
@@ -125,6 +137,8 @@ def _figure_panels(
         except Exception as exc:  # MMS missing or failing: draw the rest, say so
             note = f"MMS not available: {type(exc).__name__}"
             missing.append(f"Figs. 3-4 MMS curves: {type(exc).__name__}: {exc}")
+        swing = _swing_note(num.x, data.table1.si("lmax"))
+        note = "; ".join(n for n in (note, swing) if n)
         label = (
             f"k = {case.stiffness / 1e3:g} kN/m, P0 = {case.P0 / 1e3:g} kPa, "
             f"Pm = {case.Pm / 1e3:g} kPa (case {case.number})"
