@@ -283,18 +283,30 @@ def test_bad_input_exits_2_with_a_message_naming_the_problem(tmp_path, content, 
 
 
 @pytest.mark.parametrize(
-    ("kind", "fragment"),
-    [("missing", "no such case file"), ("directory", "directory"), ("binary", "UTF-8")],
+    ("command", "kind", "fragment"),
+    [
+        (["case", "show"], "missing", "no such case file"),
+        (["case", "show"], "directory", "directory"),
+        (["case", "show"], "binary", "UTF-8"),
+        (["sweep", "--quiet"], "missing", "no such sweep file"),
+        (["sweep", "--quiet"], "directory", "is a directory"),
+        (["sweep", "--quiet"], "binary", "UTF-8"),
+    ],
+    ids=lambda v: v[0] if isinstance(v, list) else v,
 )
-def test_unusable_case_files_exit_2(tmp_path, kind, fragment):
+def test_unusable_case_and_sweep_files_exit_2_with_one_line(tmp_path, command, kind, fragment):
     path = {"missing": tmp_path / "nope.toml", "directory": tmp_path, "binary": tmp_path / "b"}[
         kind
     ]
     if kind == "binary":
         path.write_bytes(b"\xff\xfe\x00bad")
-    result = run("case", "show", path)
+    extra = ["--out", tmp_path / "out"] if command[0] == "sweep" else []
+    result = run(*command, path, *extra)
     assert result.exit_code == 2
     assert fragment in result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1
+    assert lines[0].startswith(f"pamdyn: error: {path}: ")
 
 
 def test_out_must_be_a_directory(tmp_path):
@@ -697,16 +709,15 @@ def test_case_init_writes_a_loadable_template_and_refuses_to_overwrite(tmp_path)
 
 
 # ------------------------------------------------------------------- reproduce
-def test_reproduce_wires_the_runner(tmp_path, monkeypatch):
-    # the CLI's part: call pamdyn.reproduce.run_reproduction with --out and a progress
-    # callback, report its files and table (the study itself is tested in test_reproduce)
+def _fake_reproduction(calls, warning=None):
+    """A stand-in for pamdyn.reproduce.run_reproduction: one file, a table, 1.5 s."""
     import pamdyn.reproduce as rep
-
-    calls = []
 
     def fake(out_dir, *, progress=None):
         calls.append(Path(out_dir))
         progress("Table 2", 0.5)
+        if warning is not None:
+            warnings.warn(warning, stacklevel=1)
         (Path(out_dir) / "table2.csv").write_text("case\n1\n")
         return rep.ReproductionResult(
             out_dir=Path(out_dir),
@@ -717,7 +728,16 @@ def test_reproduce_wires_the_runner(tmp_path, monkeypatch):
             elapsed_s=1.5,
         )
 
-    monkeypatch.setattr(rep, "run_reproduction", fake)
+    return fake
+
+
+def test_reproduce_wires_the_runner(tmp_path, monkeypatch):
+    # the CLI's part: call pamdyn.reproduce.run_reproduction with --out and a progress
+    # callback, report its files and table (the study itself is tested in test_reproduce)
+    import pamdyn.reproduce as rep
+
+    calls = []
+    monkeypatch.setattr(rep, "run_reproduction", _fake_reproduction(calls))
     result = run("reproduce", "--out", tmp_path, "--json")
     assert result.exit_code == 0, result.output
     assert calls == [tmp_path]
@@ -768,24 +788,6 @@ def test_version():
 
 
 # ------------------------------------------------- shared last steps of the commands
-@pytest.mark.parametrize(
-    ("kind", "fragment"),
-    [("missing", "no such sweep file"), ("directory", "is a directory"), ("binary", "UTF-8")],
-)
-def test_unusable_sweep_files_exit_2_with_one_line(tmp_path, kind, fragment):
-    path = {"missing": tmp_path / "nope.toml", "directory": tmp_path, "binary": tmp_path / "b"}[
-        kind
-    ]
-    if kind == "binary":
-        path.write_bytes(b"\xff\xfe\x00bad")
-    result = run("sweep", path, "--out", tmp_path / "out", "--quiet")
-    assert result.exit_code == 2, result.output
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1
-    assert lines[0].startswith(f"pamdyn: error: {path}: ")
-    assert fragment in lines[0]
-
-
 def test_summary_names_every_file_written_with_the_json_last(tmp_path):
     # the documented outputs of simulate (its docstring): CSV, the figure in each --format
     # in the order given, then the JSON document, which lists the same files
@@ -824,25 +826,16 @@ def test_warnings_and_notes_are_one_line_each_and_quiet_keeps_them_in_the_json(t
 def test_reproduce_prints_table_unavailable_files_then_the_time(tmp_path, monkeypatch):
     import pamdyn.reproduce as rep
 
-    def fake(out_dir, *, progress=None):
-        warnings.warn("a warning\n   over two lines", stacklevel=1)
-        (Path(out_dir) / "table2.csv").write_text("case\n1\n")
-        return rep.ReproductionResult(
-            out_dir=Path(out_dir),
-            files=(Path(out_dir) / "table2.csv",),
-            results=(),
-            table="case | mean\n   1 | 13.37",
-            unavailable=("figure 4",),
-            elapsed_s=1.5,
-        )
-
+    calls = []
+    fake = _fake_reproduction(calls, warning="a warning\n   over two lines")
     monkeypatch.setattr(rep, "run_reproduction", fake)
     result = run("reproduce", "--out", tmp_path)
     assert result.exit_code == 0, result.output
+    assert calls == [tmp_path]
     assert result.stdout.splitlines() == [
         "case | mean",
         "   1 | 13.37",
-        "not available: figure 4",
+        "not available: nothing",
         f"  wrote {tmp_path / 'table2.csv'}",
         "done in 1.5 s",
     ]
