@@ -214,6 +214,40 @@ def mms_tongue_edges() -> Iterator[Check]:
     )
 
 
+@check
+def mms_second_order_simple_tongue() -> Iterator[Check]:
+    """Second-order edges of the Omega ~ 1 tongue (P0 = 60 kPa) against exact Floquet edges."""
+    from scipy.optimize import brentq
+
+    from pamdyn.floquet import floquet_analysis
+    from pamdyn.mms import transition_frequencies
+
+    system = PAMSystem.from_paper()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ModelValidityWarning)  # P0 > Pm: pressure < 0
+        p = system.tuned_pressure(mean=30e3, amplitude=60e3, frequency_ratio=1.0)
+        osc = NondimensionalOscillator.from_system(system, p)
+        lo, hi = (float(v) for v in transition_frequencies(osc, "simple", order=2))
+
+    def excess(Omega: float) -> float:
+        result = floquet_analysis(dataclasses.replace(osc, Omega=Omega))
+        return float(result.max_abs_multiplier) - 1.0
+
+    exact = (brentq(excess, 0.990, 0.998, xtol=1e-13), brentq(excess, 0.998, 1.006, xtol=1e-13))
+    eps3 = abs(float(osc.eps * osc.p1)) ** 3
+    for name, mms, ref in (("lower", lo, exact[0]), ("upper", hi, exact[1])):
+        yield Check(
+            "Multiple scales",
+            f"{name} edge of the Ω ≈ 1 tongue (second order), Table 1 system, P0 = 60 kPa",
+            "exact Floquet edge (bisection on max|ρ| = 1), expected error O((εp1)³); "
+            "first order misses this tongue (docs/theory/mms.md §5.2)",
+            "|ΔΩ| / (εp1)³",
+            abs(mms - ref) / eps3,
+            1.0,
+            "mms.transition_frequencies(order=2)",
+        )
+
+
 # -- Steady state ---------------------------------------------------------------------------
 
 
