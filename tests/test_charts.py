@@ -347,3 +347,35 @@ def test_plot_default_table1_chart_in_one_call():
     assert any("MMS order 2" in s for s in labels)
     assert any(t.get_text() == "n=1" for t in ax.texts)
     plt.close(ax.figure)
+
+
+# ------------------------------------------------------- shared plotting helpers
+@pytest.mark.parametrize(
+    ("arr", "expected_rows"),
+    [
+        ([1.0, 2.0, 3.0], [[1.0, 2.0, 3.0]]),
+        ([[1, 2], [3, 4]], [[1.0, 2.0], [3.0, 4.0]]),
+        (np.arange(8).reshape(2, 2, 2), [[0.0, 1.0], [2.0, 3.0], [4.0, 5.0], [6.0, 7.0]]),
+    ],
+)
+def test_plotting_rows_flatten_families_and_keep_time_last(arr, expected_rows):
+    from pamdyn.plotting._common import first_row, rows
+
+    np.testing.assert_array_equal(rows(arr), expected_rows)
+    assert rows(arr).dtype == np.float64
+    np.testing.assert_array_equal(first_row(arr), expected_rows[0])
+
+
+def test_plotting_plot_rows_shares_a_single_x_row_and_labels_the_first_line():
+    import matplotlib.pyplot as plt
+
+    from pamdyn.plotting._common import get_axes, plot_rows
+
+    ax = get_axes(None)
+    assert get_axes(ax) is ax
+    plot_rows(ax, np.array([[0.0, 1.0]]), np.array([[1.0, 2.0], [3.0, 4.0]]), "family")
+    lines = ax.get_lines()
+    assert [line.get_label().startswith("_") for line in lines] == [False, True]
+    np.testing.assert_array_equal(lines[1].get_xdata(), [0.0, 1.0])
+    np.testing.assert_array_equal(lines[1].get_ydata(), [3.0, 4.0])
+    plt.close(ax.figure)

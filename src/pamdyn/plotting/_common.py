@@ -26,6 +26,12 @@ def rows(arr: Any) -> np.ndarray:
     return a.reshape(-1, a.shape[-1]) if a.ndim > 1 else a[None, :]
 
 
+def first_row(arr: Any) -> np.ndarray:
+    """Return the first member of a family, as floats (the last axis is time)."""
+    first: np.ndarray = rows(arr)[0]
+    return first
+
+
 def plot_rows(axes: Axes, xs: np.ndarray, ys: np.ndarray, label: str | None, **style: Any) -> None:
     """Draw one line per row of `ys` against the matching row of `xs`.
 
