@@ -3,7 +3,8 @@ r"""Numerical time responses of Eq. (7) and, independently, of Eq. (3) of [1]_.
 Both integrate with `scipy.integrate.solve_ivp` (DOP853 by default, with tight
 tolerances) and return a frozen `TimeResponse` in physical units.  Parameters
 may be arrays: the oscillators are then integrated together as one system and
-the response has the broadcast shape of the parameters followed by the time axis.
+the response has the broadcast shape of the parameters followed by the time axis;
+the tolerances hold for each oscillator as if it were integrated alone.
 
 References
 ----------
@@ -101,12 +102,6 @@ class TimeResponse:
         r"""Velocity :math:`dx/d\tau` in units of the length scale."""
         osc = self.oscillator
         return np.asarray(self.v / (np.asarray(osc.length) * np.asarray(osc.omega0))[..., None])
-
-
-# Shared set-up (pamdyn._timegrid); the old private names stay for pamdyn.mms.response.
-_initial_state = _timegrid.initial_state
-_end_time = _timegrid.end_time
-_rescale_time = _timegrid.rescale_time
 
 
 def _tolerances(rtol: float, atol: float) -> tuple[float, float]:
