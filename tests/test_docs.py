@@ -184,12 +184,6 @@ KNOWN_INCOMPLETE = frozenset(
         "pamdyn.config.parse_override",
         "pamdyn.config.range_unit",
         "pamdyn.floquet.hill_trace",
-        "pamdyn.io.to_jsonable",
-        "pamdyn.io.write_bytes",
-        "pamdyn.io.write_figure",
-        "pamdyn.io.write_json",
-        "pamdyn.io.write_netcdf",
-        "pamdyn.io.write_text",
         "pamdyn.metrics.Window",
         "pamdyn.mms._common.effective_forcing",
         "pamdyn.mms.principal.basis",
@@ -249,8 +243,6 @@ KNOWN_INCOMPLETE = frozenset(
         "pamdyn.sweep.store.encode_messages",
         "pamdyn.sweep.store.netcdf_engine",
         "pamdyn.system.PAMSystem",
-        "pamdyn.units.convert",
-        "pamdyn.units.dimension",
     }
 )
 

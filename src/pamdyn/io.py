@@ -90,14 +90,40 @@ def _fsync_directory(directory: Path) -> None:
 
 
 def write_bytes(path: str | Path, data: bytes) -> Path:
-    """Write `data` to `path` atomically and return the path."""
+    """Write `data` to `path` atomically and return the path.
+
+    Parameters
+    ----------
+    path : str or Path
+        The destination; its directory must exist.  An existing file is replaced.
+    data : bytes
+        The complete file content.
+
+    Returns
+    -------
+    Path
+        `path`, as a `Path`.
+    """
     with atomic_path(path) as tmp:
         tmp.write_bytes(data)
     return Path(path)
 
 
 def write_text(path: str | Path, text: str) -> Path:
-    """Write UTF-8 `text` to `path` atomically and return the path."""
+    """Write UTF-8 `text` to `path` atomically and return the path.
+
+    Parameters
+    ----------
+    path : str or Path
+        The destination; its directory must exist.  An existing file is replaced.
+    text : str
+        The complete file content, encoded as UTF-8 (no newline translation).
+
+    Returns
+    -------
+    Path
+        `path`, as a `Path`.
+    """
     return write_bytes(path, text.encode("utf-8"))
 
 
@@ -105,6 +131,23 @@ def to_jsonable(value: Any) -> Any:
     """Return `value` with numpy scalars/arrays and paths turned into JSON types.
 
     Non-finite floats become None (JSON has no NaN).
+
+    Parameters
+    ----------
+    value : object
+        A mapping (keys are turned into str), sequence, set, numpy array or scalar,
+        Python number, bool, str, `Path` or None, nested to any depth.
+
+    Returns
+    -------
+    object
+        The same structure built only of dict, list, str, int, float, bool and
+        None, ready for `json.dumps`.
+
+    Raises
+    ------
+    TypeError
+        If `value` contains an object of any other type.
     """
     if isinstance(value, Mapping):
         return {str(k): to_jsonable(v) for k, v in value.items()}
@@ -127,7 +170,25 @@ def to_jsonable(value: Any) -> Any:
 
 
 def write_json(path: str | Path, data: Any) -> Path:
-    """Write `data` as indented JSON to `path` atomically (see `to_jsonable`)."""
+    """Write `data` as indented JSON to `path` atomically (see `to_jsonable`).
+
+    Parameters
+    ----------
+    path : str or Path
+        The destination; its directory must exist.  An existing file is replaced.
+    data : object
+        Anything `to_jsonable` accepts; non-finite floats are written as ``null``.
+
+    Returns
+    -------
+    Path
+        `path`, as a `Path`.
+
+    Raises
+    ------
+    TypeError
+        If `data` contains a value that has no JSON form (see `to_jsonable`).
+    """
     text = json.dumps(to_jsonable(data), indent=2, ensure_ascii=False, allow_nan=False)
     return write_text(path, text + "\n")
 
@@ -188,6 +249,13 @@ def write_netcdf(path: str | Path, dataset: Any) -> Path:
     and the NetCDF tools read both.  Boolean variables are stored as 0/1 bytes
     with xarray's ``dtype: bool`` attribute, so they read back as booleans.
 
+    Parameters
+    ----------
+    path : str or Path
+        The destination; its directory must exist.  An existing file is replaced.
+    dataset : xarray.Dataset or xarray.DataArray
+        The data to write, through its ``to_netcdf`` method.
+
     Returns
     -------
     Path
@@ -202,7 +270,23 @@ def write_netcdf(path: str | Path, dataset: Any) -> Path:
 
 
 def write_figure(path: str | Path, figure: Any, **savefig: Any) -> Path:
-    """Save a matplotlib figure atomically; the format follows the suffix (.png, .svg)."""
+    """Save a matplotlib figure atomically; the format follows the suffix (.png, .svg).
+
+    Parameters
+    ----------
+    path : str or Path
+        The destination; its directory must exist.  Its suffix (``.png``,
+        ``.svg``, ``.pdf``, ...) names the format; no suffix means PNG.
+    figure : matplotlib.figure.Figure
+        The figure to save.
+    **savefig
+        Passed on to `matplotlib.figure.Figure.savefig` (e.g. ``dpi=150``).
+
+    Returns
+    -------
+    Path
+        `path`, as a `Path`.
+    """
     dest = Path(path)
     fmt = dest.suffix.lstrip(".").lower() or "png"
     with atomic_path(dest) as tmp:

@@ -84,7 +84,32 @@ _DIMENSIONS: dict[str, Dimension] = {
 
 
 def dimension(name: str) -> Dimension:
-    """Return the `Dimension` called `name` (e.g. ``"stiffness"``)."""
+    """Return the `Dimension` called `name` (e.g. ``"stiffness"``).
+
+    Parameters
+    ----------
+    name : str
+        One of the known dimension names: ``"mass"``, ``"stiffness"``,
+        ``"damping coefficient"``, ``"acceleration"``, ``"force"``,
+        ``"force per pressure"``, ``"force per pressure squared"``, ``"length"``,
+        ``"pressure"``, ``"time"``, ``"velocity"``, ``"frequency"`` or
+        ``"dimensionless"``.
+
+    Returns
+    -------
+    Dimension
+        The dimension with its SI unit and an example value.
+
+    Raises
+    ------
+    KeyError
+        If `name` is not a known dimension.
+
+    Examples
+    --------
+    >>> dimension("stiffness").si
+    'N/m'
+    """
     return _DIMENSIONS[name]
 
 
@@ -259,6 +284,28 @@ def convert(value: float, from_unit: str, to_unit: str) -> float:
 
     Conversions between angular frequencies (rad/s, rpm) and cycle frequencies
     (Hz, 1/s) include the factor 2π, which pint alone leaves out.
+
+    Parameters
+    ----------
+    value : float
+        The magnitude, in `from_unit`.
+    from_unit : str
+        The unit of `value`, as pint spells it (``"m"``, ``"kPa"``, ``"rad/s"``).
+    to_unit : str
+        The unit wanted; it must have the same dimension as `from_unit` (any two
+        frequency units count as the same dimension).
+
+    Returns
+    -------
+    float
+        `value` expressed in `to_unit`.
+
+    Raises
+    ------
+    pint.errors.UndefinedUnitError
+        If either unit is unknown to pint.
+    pint.errors.DimensionalityError
+        If the two units have different dimensions.
 
     Examples
     --------
