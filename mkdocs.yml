@@ -35,8 +35,8 @@ plugins:
           options:
             docstring_style: numpy
             docstring_options:
-              warn_unknown_params: false
-              warn_missing_types: false
+              warn_unknown_params: true
+              warn_missing_types: true
             show_source: false
             show_root_heading: true
             show_root_full_path: true

@@ -197,7 +197,6 @@ KNOWN_INCOMPLETE = frozenset(
         "pamdyn.mms.slow_flow.SlowFlow",
         "pamdyn.mms.symbolic.MMSDerivation",
         "pamdyn.mms.transition.transition_curves",
-        "pamdyn.muscle.QuadraticPressureMuscle",
         "pamdyn.oscillator.NondimensionalOscillator",
         "pamdyn.paper.Erratum",
         "pamdyn.paper.FigureSpec",

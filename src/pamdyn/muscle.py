@@ -48,9 +48,6 @@ class QuadraticPressureMuscle:
     lmax : float or ndarray
         Maximum possible muscle length, m; must be > 0.
 
-    Every constant may be an array; arrays broadcast against each other and
-    against the pressure, so one object describes a family of muscles.
-
     Raises
     ------
     ValueError
@@ -58,6 +55,9 @@ class QuadraticPressureMuscle:
 
     Notes
     -----
+    Every constant may be an array; arrays broadcast against each other and
+    against the pressure, so one object describes a family of muscles.
+
     The stiffness that the muscle adds to the spring, :math:`(c_1 + c_2 P +
     c_3 P^2)/l_{max}`, is *negative* for the Table 1 constants at every pressure
     of the paper's study (for example -2.41 N/mm at 30 kPa): the muscle softens
@@ -117,7 +117,19 @@ class QuadraticPressureMuscle:
         return cls(c1=-234.25, c2=1.96e-3, c3=-3.0e-9, d1=-100.0, d2=1.0e-3, lmax=0.074)
 
     def stiffness_force(self, pressure: ArrayLike) -> Real:
-        """Return :math:`c_1 + c_2 P + c_3 P^2` in N (Eq. 2), for `pressure` in Pa."""
+        """Return :math:`c_1 + c_2 P + c_3 P^2` in N (Eq. 2), for `pressure` in Pa.
+
+        Parameters
+        ----------
+        pressure : array_like
+            Gauge pressure P in Pa; broadcasts against the constants.
+
+        Returns
+        -------
+        float or ndarray
+            The pressure-dependent stiffness constant in N (the force per unit
+            of :math:`x/l_{max}`); divide by `lmax` for N/m, see `stiffness`.
+        """
         P = np.asarray(pressure, dtype=np.float64)
         return as_real(self.c1 + self.c2 * P + self.c3 * P**2)
 
@@ -138,7 +150,18 @@ class QuadraticPressureMuscle:
         return as_real(np.asarray(self.stiffness_force(pressure)) / np.asarray(self.lmax))
 
     def offset(self, pressure: ArrayLike) -> Real:
-        """Return the displacement-independent force :math:`d_1 + d_2 P` in N (Eq. 2)."""
+        """Return the displacement-independent force :math:`d_1 + d_2 P` in N (Eq. 2).
+
+        Parameters
+        ----------
+        pressure : array_like
+            Gauge pressure P in Pa; broadcasts against the constants.
+
+        Returns
+        -------
+        float or ndarray
+            The offset force in N (the muscle force at :math:`x = 0`).
+        """
         P = np.asarray(pressure, dtype=np.float64)
         return as_real(self.d1 + self.d2 * P)
 
