@@ -295,9 +295,51 @@ def _unique(items: list[str]) -> list[str]:
 
 
 def _load(case_file: Path | None, sets: list[str] | None) -> Case:
-    from pamdyn.config import load_case
+    from pamdyn.config import CaseError, load_case
 
-    return load_case(case_file, overrides=sets or ())
+    try:
+        return load_case(case_file, overrides=sets or ())
+    except CaseError as exc:
+        if exc.key != "system.stiffness" or "too soft" not in exc.problem:
+            raise
+        bare = _bare_stiffness(case_file, sets)
+        if bare is None:
+            raise
+        hint = f' (bare numbers are SI: did you mean "{bare} N/mm"?).'
+        raise CaseError(exc.source, exc.key, exc.problem.rstrip(". ") + hint) from None
+
+
+def _bare_stiffness(case_file: Path | None, sets: list[str] | None) -> str | None:
+    """Return the text of system.stiffness if it was given as a bare number (N/m), else None.
+
+    The last ``--set system.stiffness=...`` wins over the case file, as in `load_case`.
+    """
+    for item in reversed(sets or []):
+        key, sep, value = item.partition("=")
+        if sep and key.strip() == "system.stiffness":
+            text = value.strip().strip("'\"").strip()
+            try:
+                float(text)
+            except ValueError:
+                return None
+            return text
+    if case_file is None:
+        return None
+    import tomllib
+
+    try:
+        data = tomllib.loads(case_file.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        return None
+    value = data.get("system", {}).get("stiffness")
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return f"{value:g}"
+    return None
+
+
+def _cli_wording(text: str, instead: str) -> str:
+    """Return `text` with the API advice "pass order=2" replaced by the CLI's `instead`."""
+    return text.replace("pass order=2", instead)
 
 
 def _prepare(
@@ -486,8 +528,6 @@ def _show_case(case: Case, console: Console) -> None:
             units.format_quantity(value, shown_unit, si=unit if unit else None),
         )
     console.print(derived)
-    for text in case.warnings:
-        console.print(f"warning: {' '.join(text.split())}")
 
 
 # ------------------------------------------------------------------ commands
@@ -514,10 +554,104 @@ def case_show(
     """
     with _handled(debug):
         case = _load(case_file, set_)
+        with _analysis(None, quiet=True) as run:
+            check = _operating_point_check(case)
+        messages = run.messages(case.warnings)
+        messages = _unique([*messages, *check.pop("warnings")])
         if json_:
-            _print_json(_case_document(case))
+            document = _case_document(case)
+            document["operating_point_check"] = check
+            document["warnings"] = messages
+            _print_json(document)
         else:
             _show_case(case, _stdout())
+            for line in _check_lines(check):
+                typer.echo(line)
+        _report_warnings(messages, quiet=False)
+
+
+def _operating_point_check(case: Case) -> dict[str, Any]:
+    """Return the steady-state check of a case at its own excitation frequency.
+
+    The exact steady state (`pamdyn.steady.steady_state_physical`, with the [steady]
+    options) and the Floquet verdict on the trivial state at the case's Pm, P0 and
+    excitation frequency: the swing against lmax, P0 against Pm.  The returned
+    ``"warnings"`` entry lists what makes the model invalid there.
+    """
+    from pamdyn.floquet import floquet_analysis
+    from pamdyn.steady import STATUS_MESSAGES, steady_state_physical
+
+    opts = case.values["steady"]
+    state = steady_state_physical(
+        case.system,
+        case.pressure,
+        eps=case.values["system"]["eps"],
+        tol=opts["tol"],
+        max_harmonics=opts["max_harmonics"],
+        linear_fraction=opts["linear_fraction"],
+    )
+    verdict = _floquet_verdict(floquet_analysis(case.oscillator()))
+    L = float(case.oscillator().length)
+    status = int(_scalar(state.status))
+    lmax = float(case.system.muscle.lmax)
+    ptp = _scalar(state.peak_to_peak) * L
+    has_state = bool(np.isfinite(ptp))
+    summary: dict[str, Any] = {
+        "label": "check at the case's excitation frequency",
+        "frequency_hz": _q(float(case.pressure.frequency_hz), "Hz"),
+        "Omega": _q(float(case.oscillator().Omega), "1"),
+        "status": status,
+        "status_message": STATUS_MESSAGES[status],
+        "peak_to_peak": _q(ptp, "m") if has_state else None,
+        "lmax": _q(lmax, "m"),
+        "linear_fraction": _q(float(state.linear_fraction), "1"),
+        "swing_exceeds_lmax": bool(has_state and ptp > lmax),
+        "beyond_linear_range": bool(has_state and ptp > state.linear_fraction * lmax),
+        "negative_pressure": bool(float(case.pressure.amplitude) > float(case.pressure.mean)),
+        "mean": _q(float(case.pressure.mean), "Pa"),
+        "amplitude": _q(float(case.pressure.amplitude), "Pa"),
+        "floquet": verdict,
+    }
+    at = f"at the case's excitation frequency ({_hz(float(case.pressure.frequency_hz))})"
+    found = [f"{at}: {w}" for w in _steady_warnings(summary, case, case.warnings)]
+    if not verdict["stable"]:
+        found.append(
+            f"{at}: parametric instability: the motion grows without bound (growth rate "
+            f"{verdict['growth_rate']['value']:+#.3g} 1/s); there is no periodic steady state"
+        )
+    summary["warnings"] = found
+    return summary
+
+
+def _check_lines(check: dict[str, Any]) -> list[str]:
+    """Return the text lines of `_operating_point_check`."""
+    freq = _hz(check["frequency_hz"]["value"])
+    verdict = check["floquet"]
+    rate = f"{verdict['growth_rate']['value']:+#.3g} 1/s"
+    mult = f"{verdict['max_abs_multiplier']['value']:.4g}"
+    lines = [
+        f"{check['label']} ({freq}, Omega = {check['Omega']['value']:.4g}), by harmonic balance "
+        "and Floquet analysis:",
+        f"  trivial state {'stable' if verdict['stable'] else 'UNSTABLE'} "
+        f"(max |Floquet multiplier| {mult}, growth rate {rate})",
+    ]
+    lmax = _mm(check["lmax"]["value"])
+    if check["peak_to_peak"] is None:
+        lines.append(f"  no periodic steady state: {check['status_message']}")
+    else:
+        ptp = _mm(check["peak_to_peak"]["value"])
+        lines.append(
+            f"  steady swing (max - min) {ptp} — exceeds the muscle length lmax = {lmax}"
+            if check["swing_exceeds_lmax"]
+            else f"  steady swing (max - min) {ptp}, within the muscle length lmax = {lmax}"
+        )
+    P0, Pm = _kpa(check["amplitude"]["value"]), _kpa(check["mean"]["value"])
+    lines.append(
+        f"  pressure amplitude P0 = {P0} > Pm = {Pm}: P(t) goes negative"
+        if check["negative_pressure"]
+        else f"  pressure amplitude P0 = {P0} <= Pm = {Pm}: P(t) stays non-negative"
+    )
+    return lines
 
 
 @case_app.command(
@@ -587,11 +721,33 @@ def simulate(
         with _analysis("integrating the time response", quiet) as run:
             result = _integrate(case)
             mms = _mms(case, result) if sim.mms is not None else None
+            from pamdyn.floquet import floquet_analysis
+
+            floquet = floquet_analysis(case.oscillator())
         messages = run.messages(case.warnings)
-        summary = {"numerical": _time_summary(result, case)}
+        summary: dict[str, Any] = {"numerical": _time_summary(result, case)}
         if mms is not None:
             summary["mms"] = _time_summary(mms, case)
-        document = _case_result(case, "simulate", summary, messages)
+        lmax = float(case.system.muscle.lmax)
+        extra: list[str] = []
+        numerical = summary["numerical"]
+        if numerical["swing_exceeds_lmax"]:
+            extra.append(
+                _swing_beyond_lmax(
+                    numerical["peak_to_peak"]["value"],
+                    lmax,
+                    "the simulated swing",
+                    f" over {numerical['window']}",
+                )
+            )
+        verdict = _floquet_verdict(floquet)
+        if not verdict["stable"]:
+            extra.append(
+                "parametric instability: the motion grows without bound (growth rate "
+                f"{verdict['growth_rate']['value']:+#.3g} 1/s); the window shows a transient"
+            )
+        messages = _unique([*messages, *extra])
+        document = _case_result(case, "simulate", summary | {"floquet": verdict}, messages)
         from pamdyn import io
 
         columns: dict[str, Any] = {
@@ -687,10 +843,23 @@ def _time_summary(response: Any, case: Case) -> dict[str, Any]:
         "peak_to_peak": _q(float(m.peak_to_peak), "m"),
         "maximum": _q(float(m.maximum), "m"),
         "minimum": _q(float(m.minimum), "m"),
+        "lmax": _q(float(case.system.muscle.lmax), "m"),
+        "swing_exceeds_lmax": bool(float(m.peak_to_peak) > float(case.system.muscle.lmax)),
     }
     if hasattr(response, "status"):
         out |= {"status": response.status, "message": response.message}
     return out
+
+
+def _floquet_verdict(result: Any) -> dict[str, Any]:
+    """Return the Floquet verdict on the trivial state of a one-point `FloquetResult`."""
+    return {
+        "method": "Floquet multipliers of the homogeneous Eq. (7)",
+        "stable": bool(_scalar(result.stable)),
+        "max_abs_multiplier": _q(_scalar(result.max_abs_multiplier), "1"),
+        "growth_rate": _q(_scalar(result.growth_rate_per_s), "1/s"),
+        "message": result.message,
+    }
 
 
 def _figure_title(case: Case, sets: list[str] | None) -> str:
@@ -767,6 +936,11 @@ def _time_lines(summary: dict[str, Any]) -> list[str]:
         f"t = {format_quantity(part['t_end']['value'], 's')}; over {part['window']}: "
         f"mean {mm(part['mean'])}, amplitude {mm(part['amplitude'])} "
         f"(min {mm(part['minimum'])}, max {mm(part['maximum'])})"
+        + (
+            f" — swing exceeds the muscle length lmax = {mm(part['lmax'])}"
+            if part["swing_exceeds_lmax"]
+            else ""
+        )
         for part in summary.values()
     ]
 
@@ -837,6 +1011,9 @@ def steady(
         for flag in ("swing_exceeds_lmax", "negative_pressure", "beyond_linear_range"):
             value = getattr(state, flag)
             summary[flag] = None if value is None else bool(_scalar(value))
+        summary["lmax"] = _q(float(case.system.muscle.lmax), "m")
+        summary["linear_fraction"] = _q(float(state.linear_fraction), "1")
+        messages = _unique([*messages, *_steady_warnings(summary, case, messages)])
         document = _case_result(case, "steady", summary, messages)
         from pamdyn import io
 
@@ -872,6 +1049,55 @@ def steady(
         )  # fmt: skip
 
 
+def _mm(value_m: float) -> str:
+    """Return a length in m as display text in mm."""
+    from pamdyn.units import format_quantity
+
+    return format_quantity(value_m, "mm", si="m")
+
+
+def _kpa(value_pa: float) -> str:
+    """Return a pressure in Pa as display text in kPa."""
+    from pamdyn.units import format_quantity
+
+    return format_quantity(value_pa, "kPa", si="Pa")
+
+
+def _swing_beyond_lmax(swing_m: float, lmax_m: float, what: str, where: str = "") -> str:
+    """Return the warning that a swing (max - min) exceeds the muscle length lmax."""
+    return (
+        f"{what} (max - min){where}, {_mm(swing_m)}, exceeds the muscle length lmax = "
+        f"{_mm(lmax_m)}: the muscle cannot move that far, so the model (Eq. 2) is not valid "
+        "there and the amplitude is not physical"
+    )
+
+
+def _steady_warnings(summary: dict[str, Any], case: Case, given: Iterable[str]) -> list[str]:
+    """Return the validity flags of a one-point steady state (`_steady` summary) as warnings.
+
+    The negative-pressure flag is left out when `given` (the case's warnings) already
+    says that P0 exceeds Pm.
+    """
+    out: list[str] = []
+    ptp = (summary["peak_to_peak"] or {"value": float("nan")})["value"]
+    lmax = summary["lmax"]["value"]
+    frac = summary["linear_fraction"]["value"]
+    if summary.get("swing_exceeds_lmax"):
+        out.append(_swing_beyond_lmax(ptp, lmax, "the steady swing"))
+    if summary.get("beyond_linear_range"):
+        out.append(
+            f"the steady swing (max - min), {_mm(ptp)}, exceeds {frac:g} lmax = "
+            f"{_mm(frac * lmax)}: beyond the range where the force law of Eq. (2) is linear "
+            "in x, so the amplitude is only indicative"
+        )
+    if summary.get("negative_pressure") and not any("P0 exceeds" in g for g in given):
+        out.append(
+            f"the pressure amplitude P0 = {_kpa(float(case.pressure.amplitude))} exceeds the "
+            f"mean pressure Pm = {_kpa(float(case.pressure.mean))}: P(t) goes negative"
+        )
+    return out
+
+
 def _steady_line(summary: dict[str, Any]) -> str:
     from pamdyn.units import format_quantity
 
@@ -884,8 +1110,13 @@ def _steady_line(summary: dict[str, Any]) -> str:
 
     return (
         f"steady state at {freq} (Omega = {summary['Omega']['value']:.4g}): mean {mm('mean')}, "
-        f"amplitude {mm('amplitude')}, peak-to-peak {mm('peak_to_peak')} "
-        f"(min {mm('minimum')}, max {mm('maximum')}); {summary['n_harmonics']} harmonics; "
+        f"amplitude {mm('amplitude')}, peak-to-peak {mm('peak_to_peak')}"
+        + (
+            f" — exceeds the muscle length lmax = {mm('lmax')}"
+            if summary.get("swing_exceeds_lmax")
+            else ""
+        )
+        + f" (min {mm('minimum')}, max {mm('maximum')}); {summary['n_harmonics']} harmonics; "
         f"{summary['status_message']}"
     )
 
@@ -955,8 +1186,9 @@ def response(
                 band_tol=opts["band_tol"],
                 mms=opts["mms"],
             )
-        messages = run.messages(case.warnings)
-        notes = list(fr.notes)
+        instead = "the second-order tongues are drawn as well"
+        messages = [_cli_wording(m, instead) for m in run.messages(case.warnings)]
+        notes = [_cli_wording(n, instead) for n in fr.notes]
         stable = (
             np.ones(fr.Omega.shape, dtype=bool) if fr.stable is None else np.asarray(fr.stable)
         )
@@ -992,14 +1224,42 @@ def response(
             ],
             "message": fr.steady.message,
         }
+        summary["no_steady_state"] = _no_steady_state(fr.unstable_bands_hz)
+        lmax = float(case.system.muscle.lmax)
+        ptp_m = np.asarray(fr.peak_to_peak_mm, dtype=np.float64) * 1e-3
+        summary["lmax"] = _q(lmax, "m")
+        summary["swing_exceeds_lmax_bands"] = [
+            {"lower": _q(lo_hz, "Hz"), "upper": _q(hi_hz, "Hz")}
+            for lo_hz, hi_hz in _runs(np.asarray(fr.frequency_hz), ptp_m > lmax)
+        ]
         if np.any(np.isfinite(amp)):
             j = int(np.nanargmax(amp))
             summary["peak"] = {
                 "frequency": _q(float(fr.frequency_hz[j]), "Hz"),
                 "Omega": _q(float(fr.Omega[j]), "1"),
                 "amplitude": _q(float(amp[j]) * 1e-3, "m"),
+                "peak_to_peak": _q(float(ptp_m[j]), "m"),
                 "mean": _q(float(fr.mean_mm[j]) * 1e-3, "m"),
+                "swing_exceeds_lmax": bool(ptp_m[j] > lmax),
             }
+        if np.any(ptp_m > lmax):
+            k = int(np.nanargmax(ptp_m))
+            bands = ", ".join(
+                f"{_hz(b['lower']['value'])} to {_hz(b['upper']['value'])}"
+                for b in summary["swing_exceeds_lmax_bands"]
+            )
+            messages = _unique(
+                [
+                    *messages,
+                    _swing_beyond_lmax(
+                        float(ptp_m[k]),
+                        lmax,
+                        "the largest steady swing",
+                        f" at {_hz(float(fr.frequency_hz[k]))}",
+                    )
+                    + f" (the swing exceeds lmax at the sampled frequencies from {bands})",
+                ]
+            )
         document = _case_result(case, "response", summary, messages, notes)
         from pamdyn import io
 
@@ -1040,6 +1300,36 @@ def _response_figure(
     return _save_figure(draw, stem, formats, _figure_title(case, sets), figsize=(8, 5))
 
 
+def _hz(value: float) -> str:
+    from pamdyn.units import format_quantity
+
+    return format_quantity(value, "Hz")
+
+
+def _runs(x: np.ndarray[Any, Any], flag: np.ndarray[Any, Any]) -> list[tuple[float, float]]:
+    """Return (first, last) of `x` over each run of consecutive True in `flag`."""
+    out: list[tuple[float, float]] = []
+    start: int | None = None
+    for i, f in enumerate([*flag.tolist(), False]):
+        if f and start is None:
+            start = i
+        elif not f and start is not None:
+            out.append((float(x[start]), float(x[i - 1])))
+            start = None
+    return out
+
+
+def _no_steady_state(bands_hz: Any) -> str:
+    """Return where the sweep has no periodic steady state (its unstable bands in Hz)."""
+    bands = np.asarray(bands_hz, dtype=np.float64).reshape(-1, 2)
+    if not bands.size:
+        return "a periodic steady state exists at every frequency of the sweep"
+    where = ", ".join(f"{_hz(lo)} to {_hz(hi)}" for lo, hi in bands)
+    return (
+        f"no periodic steady state (the trivial state is unstable, the motion grows) from {where}"
+    )
+
+
 def _response_lines(summary: dict[str, Any]) -> list[str]:
     from pamdyn.units import format_quantity
 
@@ -1055,12 +1345,20 @@ def _response_lines(summary: dict[str, Any]) -> list[str]:
             f"  largest amplitude {format_quantity(peak['amplitude']['value'], 'mm', si='m')} "
             f"at {format_quantity(peak['frequency']['value'], 'Hz')} "
             f"(Omega = {peak['Omega']['value']:.4g})"
+            + (
+                f" — its swing (max - min) {_mm(peak['peak_to_peak']['value'])} exceeds the "
+                f"muscle length lmax = {_mm(summary['lmax']['value'])}"
+                if peak["swing_exceeds_lmax"]
+                else ""
+            )
         )
     for band in summary["unstable_bands"]:
         lines.append(
             f"  unstable (no steady state) from {format_quantity(band['lower']['value'], 'Hz')} "
             f"to {format_quantity(band['upper']['value'], 'Hz')}"
         )
+    if not summary["unstable_bands"]:
+        lines.append(f"  {summary['no_steady_state']}")
     return lines
 
 
@@ -1122,8 +1420,14 @@ def stability(
                 rtol=opts["rtol"],
                 mms_orders=opts["mms_orders"],
             )
-        messages = run.messages(case.warnings)
-        notes = [n for n in chart.notes if n not in messages]
+        instead = (
+            "the second-order curves are drawn as well"
+            if 2 in opts["mms_orders"]
+            else "set stability.mms_orders=[1, 2] to draw the second-order curves"
+        )
+        messages = [_cli_wording(m, instead) for m in run.messages(case.warnings)]
+        notes = [_cli_wording(n, instead) for n in chart.notes]
+        notes = [n for n in _unique(notes) if n not in messages]
         dataset = chart.to_xarray()
         xs, xlabel = chart.display("x")
         ys, ylabel = chart.display("y")
@@ -1166,7 +1470,7 @@ def stability(
         if not no_plot:
             files += _stability_figure(chart, outdir / "stability_chart", formats, case, set_)
         line = (
-            f"stability chart: {ys.size} x {xs.size} points over {xlabel} and {ylabel}; "
+            f"stability chart: {ys.size} x {xs.size} points over {ylabel} (y) by {xlabel} (x); "
             f"{100 * chart.unstable_fraction:.3g} % unstable; {chart.floquet.message}"
         )
         _finish(
