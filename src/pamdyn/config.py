@@ -73,6 +73,10 @@ CHART_AXIS_DIMENSIONS: dict[str, tuple[str, Range, list[object]]] = {
     "mu": ("dimensionless", "nonnegative", [0.0, 0.2]),
     "mass": ("mass", "positive", ["1 kg", "12 kg"]),
 }
+#: Names of the axes a case file's ``[chart]`` section may sweep, in the order of
+#: `CHART_AXIS_DIMENSIONS`: ``frequency`` (rad/s, written with a unit),
+#: ``frequency_ratio``, ``amplitude`` and ``mean`` (Pa), ``stiffness`` (N/m), ``mu``
+#: and ``mass`` (kg).
 CHART_AXES = tuple(CHART_AXIS_DIMENSIONS)
 
 
@@ -393,7 +397,16 @@ class Case:
     warnings: tuple[str, ...] = field(default=())
 
     def oscillator(self) -> NondimensionalOscillator:
-        """Return the canonical Eq. (7) of this case (warnings silenced; see `warnings`)."""
+        """Return the canonical Eq. (7) of this case (warnings silenced; see `warnings`).
+
+        Returns
+        -------
+        NondimensionalOscillator
+            ``NondimensionalOscillator.from_system(system, pressure)`` (Eqs. 5-7),
+            with ω0 in rad/s and the length scale 1 m.  Model-validity warnings
+            are not repeated: they were collected in `warnings` when the case
+            was built.
+        """
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             return NondimensionalOscillator.from_system(self.system, self.pressure)
@@ -406,6 +419,22 @@ def parse_override(text: str) -> tuple[str, str, object]:
     The value is read as a TOML value if it is one (``2``, ``true``, ``"8 N/mm"``,
     ``{x = "2 mm", v = "0 m/s"}``), otherwise it is kept as a string, so that
     ``--set system.stiffness="8 N/mm"`` works after the shell removes the quotes.
+
+    Parameters
+    ----------
+    text : str
+        One override, ``section.key=value`` (exactly one dot before the ``=``;
+        whitespace around the name and the value is ignored).
+
+    Returns
+    -------
+    section : str
+        The case-file section, e.g. ``"system"``.
+    key : str
+        The key within the section, e.g. ``"stiffness"``.
+    value : object
+        The TOML value (int, float, bool, str, dict, list), or the raw text if
+        it is not valid TOML.  It is not checked against the schema here.
 
     Raises
     ------
@@ -438,6 +467,23 @@ def apply_overrides(
 
     For files other than case files (e.g. sweep files), whose keys may be nested
     to any depth or sit at the top level.  Values are read as in `parse_override`.
+
+    Parameters
+    ----------
+    data : mapping
+        The parsed TOML document; it is deep-copied, not modified.
+    overrides : sequence of str
+        Overrides ``a.b.c=value``, applied in order (a later one wins); missing
+        tables on the path are created.
+    source : str, optional
+        What error messages name as the origin of the overrides; default
+        ``"--set"``.
+
+    Returns
+    -------
+    dict
+        The document with the overrides applied.  Keys are not checked against
+        any schema.
 
     Raises
     ------
@@ -542,7 +588,28 @@ def _range_dimension(spec: Key, section_values: Mapping[str, Any]) -> Key:
 
 
 def range_unit(spec: Key, section_values: Mapping[str, Any]) -> str:
-    """Return the SI unit of the ends of a ``range:`` key ("" if dimensionless)."""
+    """Return the SI unit of the ends of a ``range:`` key ("" if dimensionless).
+
+    Parameters
+    ----------
+    spec : Key
+        A schema key whose `Key.dimension` is ``"range:<dimension>"`` or
+        ``"range:axis:<key>"`` (the dimension of the chart axis named by `<key>`).
+    section_values : mapping of str to object
+        The resolved values of the key's section; read only for
+        ``"range:axis:<key>"``, to find which axis is named.
+
+    Returns
+    -------
+    str
+        The SI unit, e.g. ``"Pa"`` or ``"rad/s"``; ``""`` for a dimensionless axis.
+
+    Raises
+    ------
+    KeyError
+        If the axis key is missing from `section_values` or names an axis not in
+        `CHART_AXIS_DIMENSIONS`.
+    """
     return _si_unit(_range_dimension(spec, section_values).dimension)
 
 
@@ -917,6 +984,23 @@ def derived_parameters(case: Case) -> dict[str, tuple[float, str, str]]:
     Contains ω0 (Eq. 5) in rad/s and Hz, the excitation frequency Ω̄ and ratio Ω,
     the damping coefficient c, the mean effective stiffness, the static offset
     εf1 (the mean position, Eq. 6) and the ε-scaled coefficients of Eq. (7).
+
+    Parameters
+    ----------
+    case : Case
+        A resolved case (see `load_case`, `resolve_case`).
+
+    Returns
+    -------
+    dict of str to (float, str, str)
+        Name -> (value in SI, its SI unit or ``""`` for a pure number, a
+        one-line description).  The names are ``omega0``, ``omega0_hz``,
+        ``excitation_frequency``, ``excitation_frequency_hz``,
+        ``excitation_period``, ``Omega``, ``damping_coefficient``,
+        ``effective_stiffness``, ``static_offset``, ``eps_mu``, ``eps_p1``,
+        ``eps_p2``, ``eps_f1``, ``eps_f2``, ``mu``, ``p1``, ``p2``, ``f1`` and
+        ``f2``; ``f1``, ``f2`` and their ε-multiples are lengths in m (the
+        dimensionless coefficients times the oscillator's length scale).
     """
     osc = case.oscillator()
     system, pressure = case.system, case.pressure
