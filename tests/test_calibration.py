@@ -602,7 +602,7 @@ def test_hold_frequency_ratio_retunes_every_sample(example_fit):
 
 
 def test_missing_analysis_modules_are_reported_not_faked(example_fit, monkeypatch):
-    monkeypatch.setattr(cal, "_have", lambda name: False)
+    monkeypatch.setattr("pamdyn.calibration.uncertainty._have", lambda name: False)
     system = PAMSystem.from_paper()
     p = system.tuned_pressure(mean=30e3, amplitude=7e3, frequency_ratio=1.5)
     u = propagate_uncertainty(example_fit, system, p, n_samples=20)

@@ -1,0 +1,26 @@
+"""Helpers shared by the calibration modules (private)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from pamdyn import _validate
+from pamdyn.muscle import QuadraticPressureMuscle
+
+FloatArray = NDArray[np.float64]
+
+
+def check_level(level: float) -> float:
+    """Return `level` as a float, or raise ValueError unless it is in (0, 1)."""
+    lv = float(_validate.finite("level", level))
+    if not 0.0 < lv < 1.0:
+        raise ValueError(f"`level` must be in (0, 1); got {level!r}.")
+    return lv
+
+
+def muscle_of(theta: FloatArray, lmax: float) -> QuadraticPressureMuscle:
+    """Return the muscle whose constants are the columns (c1, c2, c3, d1, d2) of `theta`."""
+    return QuadraticPressureMuscle(
+        c1=theta[:, 0], c2=theta[:, 1], c3=theta[:, 2], d1=theta[:, 3], d2=theta[:, 4], lmax=lmax
+    )
