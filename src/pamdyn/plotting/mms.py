@@ -10,26 +10,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from pamdyn.plotting._common import first_row, get_axes
+
 if TYPE_CHECKING:
     from pamdyn.mms import MMSFrequencyResponse, MMSResponse, TransitionCurves
     from pamdyn.simulate import TimeResponse
 
 __all__ = ["plot_frequency_response_mms", "plot_mms_comparison", "plot_transition_curves"]
-
-
-def _pyplot() -> Any:
-    try:
-        import matplotlib.pyplot as plt
-    except ImportError as exc:  # pragma: no cover - matplotlib is a dependency
-        raise ImportError("plotting needs matplotlib: `pip install matplotlib`.") from exc
-    return plt
-
-
-def _axes(ax: Any) -> Any:
-    """Return `ax`, or new axes on a constrained-layout figure if it is None."""
-    if ax is None:
-        _, ax = _pyplot().subplots(layout="constrained")
-    return ax
 
 
 def _finish_frequency_axes(ax: Any, ylabel: str) -> Any:
@@ -38,12 +25,6 @@ def _finish_frequency_axes(ax: Any, ylabel: str) -> Any:
     ax.set_ylabel(ylabel)
     ax.legend(loc="best", fontsize="small")
     return ax
-
-
-def _first(arr: np.ndarray) -> np.ndarray:
-    """Return the first member of a family (the last axis is time)."""
-    a = np.asarray(arr)
-    return a.reshape(-1, a.shape[-1])[0] if a.ndim > 1 else a
 
 
 def plot_mms_comparison(
@@ -75,8 +56,9 @@ def plot_mms_comparison(
     (Axes, Axes)
         Time-response and phase-portrait axes.
     """
-    plt = _pyplot()
     if axes is None:
+        import matplotlib.pyplot as plt
+
         _, axs = plt.subplots(1, 2, figsize=(10, 4), layout="constrained")
         axes = (axs[0], axs[1])
     ax_t, ax_p = axes
@@ -85,10 +67,10 @@ def plot_mms_comparison(
     ns = {"color": "C0", "lw": 1.0, "label": "numerical, Eq. (7)"}
     ns.update(numerical_style or {})
     if numerical is not None:
-        ax_t.plot(_first(numerical.t), _first(numerical.x) * 1e3, **ns)
-        ax_p.plot(_first(numerical.x) * 1e3, _first(numerical.v) * 1e3, **ns)
-    ax_t.plot(_first(mms.t), _first(mms.x) * 1e3, **ms)
-    ax_p.plot(_first(mms.x) * 1e3, _first(mms.v) * 1e3, **ms)
+        ax_t.plot(first_row(numerical.t), first_row(numerical.x) * 1e3, **ns)
+        ax_p.plot(first_row(numerical.x) * 1e3, first_row(numerical.v) * 1e3, **ns)
+    ax_t.plot(first_row(mms.t), first_row(mms.x) * 1e3, **ms)
+    ax_p.plot(first_row(mms.x) * 1e3, first_row(mms.v) * 1e3, **ms)
     ax_t.set_xlabel("time t [s]")
     ax_t.set_ylabel("displacement x [mm]")
     ax_p.set_xlabel("displacement x [mm]")
@@ -118,7 +100,7 @@ def plot_frequency_response_mms(
     -------
     Axes
     """
-    ax = _axes(ax)
+    ax = get_axes(ax, layout="constrained")
     f = np.asarray(response.frequency_hz).reshape(-1)
     a = np.asarray(response.amplitude_mm).reshape(-1)
     st = np.asarray(response.stable).reshape(-1)
@@ -162,7 +144,7 @@ def plot_transition_curves(
     -------
     Axes
     """
-    ax = _axes(ax)
+    ax = get_axes(ax, layout="constrained")
     osc = curves.oscillator
     if parameter is None:
         par = np.asarray(osc.eps) * np.asarray(osc.p1)
