@@ -475,10 +475,32 @@ def hill_trace(
     :math:`\operatorname{tr}M = e^{-cT}\,2(h_{11}h_{22} + h_{12}h_{21})` [3]_, which
     costs half a period.
 
+    Parameters
+    ----------
+    stiffness : array_like
+        :math:`\alpha` (any sign, dimensionless).
+    sin_coeff, cos2_coeff : array_like
+        :math:`\beta_1` and :math:`\beta_2` (dimensionless, any sign); for
+        Eq. (7) of [1]_, :math:`\varepsilon p_1` and :math:`\varepsilon p_2`.
+    Omega : array_like
+        :math:`\Omega` (> 0), the dimensionless excitation frequency; the period
+        is :math:`T = 2\pi/\Omega`.
+    damping : array_like, optional
+        :math:`c` (>= 0), :math:`\varepsilon\mu` for Eq. (7); default 0.
+    method : {"auto", "numba", "numpy", "solve_ivp"}, optional
+        See `Method`.
+
     Returns
     -------
     ndarray
-        The trace, with the broadcast shape of the inputs.
+        The trace, with the broadcast shape of the inputs (which broadcast
+        against each other).  The motion is
+        stable where :math:`|\operatorname{tr} M| < 1 + e^{-2cT}`.
+
+    Raises
+    ------
+    ValueError
+        If an input is not finite or out of range, or `method` is unknown.
     """
     shape, (alpha, b1, b2, W, c) = _hill_arrays(stiffness, sin_coeff, cos2_coeff, Omega, damping)
     d = _discriminant(alpha, b1, b2, W, c, method)
