@@ -177,7 +177,6 @@ KNOWN_INCOMPLETE = frozenset(
         "pamdyn.charts.StabilityChart",
         "pamdyn.cli.app",
         "pamdyn.cli.main",
-        "pamdyn.metrics.Window",
         "pamdyn.mms._common.effective_forcing",
         "pamdyn.mms.principal.basis",
         "pamdyn.mms.principal.forcing",

@@ -122,16 +122,46 @@ class Window:
 
     @classmethod
     def last_periods(cls, n: float) -> Window:
-        """Return the window of the last `n` excitation periods."""
+        """Return the window of the last `n` excitation periods.
+
+        Parameters
+        ----------
+        n : float
+            Length of the window in excitation periods :math:`2\pi/\bar\Omega`
+            (> 0; need not be an integer).
+
+        Returns
+        -------
+        Window
+            ``Window(last=n, unit="periods")``.
+
+        Raises
+        ------
+        ValueError
+            If `n` is not finite and > 0.
+        """
         return cls(last=n, unit="periods")
 
     @classmethod
     def whole(cls) -> Window:
-        """Return the window that covers the whole response."""
+        """Return the window that covers the whole response.
+
+        Returns
+        -------
+        Window
+            ``Window()``: no bounds, so from the start to the end of the response.
+        """
         return cls()
 
     def describe(self) -> str:
-        """Return the window in words, with its unit (for reports and plot labels)."""
+        """Return the window in words, with its unit (for reports and plot labels).
+
+        Returns
+        -------
+        str
+            E.g. ``"the last 20 excitation periods"``, ``"from 0.5 s to 2 s"`` or
+            ``"the whole response"``.
+        """
         word = _UNIT_WORDS[self.unit]
         if self.last is not None:
             return f"the last {self.last:g} {word}"
