@@ -122,7 +122,7 @@ class Window:
 
     @classmethod
     def last_periods(cls, n: float) -> Window:
-        """Return the window of the last `n` excitation periods.
+        r"""Return the window of the last `n` excitation periods.
 
         Parameters
         ----------
