@@ -851,3 +851,356 @@ def test_fit_shows_no_progress_bar_and_prints_its_summary(tmp_path):
         f"  wrote {tmp_path / 'muscle.toml'}",
         f"  wrote {tmp_path / 'muscle_fit.json'}",
     ]
+
+
+# ------------------------------------------------ model validity in the command output
+LMAX = 0.074  # m, Table 1
+
+
+def _warnings_on_stderr(result):
+    return [line for line in result.stderr.splitlines() if line.startswith("pamdyn: warning: ")]
+
+
+def _shooting_swing(k, ratio):
+    # independent second method (scipy DOP853 shooting, nothing shared with harmonic
+    # balance but Eq. 7): the steady swing max - min in m (length scale 1 m)
+    from pamdyn.steady import shooting_steady_state
+
+    return 2.0 * float(shooting_steady_state(api_oscillator(k=k, ratio=ratio)).amplitude)
+
+
+def _monodromy_growth_rate(osc):
+    # exact Floquet by a second method: integrate the homogeneous Eq. (7) over one period
+    # from the two unit initial conditions (scipy solve_ivp), eigenvalues of the
+    # monodromy matrix; growth rate ln max|rho| / T in 1/s (T in s = T_tau / omega0)
+    from scipy.integrate import solve_ivp
+
+    e, mu, p1, p2, W = osc.eps, osc.mu, osc.p1, osc.p2, osc.Omega
+    T = 2 * np.pi / W
+
+    def rhs(tau, y):
+        x, v = y
+        return [
+            v,
+            -2 * e * mu * v - (1 + e * (p1 * np.sin(W * tau) + p2 * np.cos(2 * W * tau))) * x,
+        ]
+
+    cols = [
+        solve_ivp(rhs, (0, T), y0, rtol=1e-12, atol=1e-14, method="DOP853").y[:, -1]
+        for y0 in ([1.0, 0.0], [0.0, 1.0])
+    ]
+    rho = np.max(np.abs(np.linalg.eigvals(np.column_stack(cols))))
+    return float(np.log(rho) / (T / osc.omega0))
+
+
+@pytest.mark.parametrize(
+    ("k", "ratio"),
+    [(12e3, 1.0), (8e3, 1.0), (12e3, 1.5)],
+)
+def test_steady_warns_when_the_swing_exceeds_lmax(tmp_path, k, ratio):
+    # Table 1 at simple resonance: the linear estimate |f2|/(2 mu) = 0.0073/0.04 m = 183 mm
+    # amplitude already puts the swing far beyond lmax = 74 mm; at Omega = 1.5 the swing
+    # is about 1.5 mm (steady_state_physical docstring).  Reference: shooting.
+    swing = _shooting_swing(k, ratio)
+    result = run(
+        "steady",
+        "--set",
+        f"system.stiffness={k / 1e3:g} N/mm",
+        "--set",
+        f"pressure.frequency_ratio={ratio}",
+        "--out",
+        tmp_path,
+        "--no-plot",
+    )
+    assert result.exit_code == 0, result.output
+    doc = json.loads((tmp_path / "steady_state.json").read_text())
+    s = doc["summary"]
+    assert s["peak_to_peak"]["value"] == pytest.approx(swing, rel=1e-8)
+    assert s["swing_exceeds_lmax"] is (swing > LMAX)
+    assert s["beyond_linear_range"] is (swing > 0.1 * LMAX)
+    assert s["lmax"] == {"value": LMAX, "unit": "m"}
+    lmax_warns = [w for w in doc["warnings"] if "exceeds the muscle length lmax = 74 mm" in w]
+    linear_warns = [w for w in doc["warnings"] if "0.1 lmax = 7.4 mm" in w]
+    assert len(lmax_warns) == (swing > LMAX)
+    assert len(linear_warns) == (swing > 0.1 * LMAX)
+    assert _warnings_on_stderr(result) == [f"pamdyn: warning: {w}" for w in doc["warnings"]]
+    first = result.stdout.splitlines()[0]
+    assert ("— exceeds the muscle length lmax = 74 mm" in first) is (swing > LMAX)
+
+
+@pytest.mark.parametrize(
+    ("override", "periods", "exceeds"),
+    [("system.stiffness=8 N/mm", 60, True), ("pressure.frequency_ratio=1.5", 20, False)],
+)
+def test_simulate_warns_when_the_simulated_swing_exceeds_lmax(
+    tmp_path, override, periods, exceeds
+):
+    # the swing is max - min of x over the window, computed here from the CSV the
+    # command wrote (window: the last 2 periods of the run).  Expected: at 8 N/mm and
+    # Omega = 1, from the equilibrium, the swing has grown to 1 - exp(-eps mu tau) =
+    # 1 - exp(-0.002 * 60 * 2 pi) = 53 % of the steady swing (about 1 m by shooting), far
+    # above lmax = 74 mm; at Omega = 1.5 the steady swing is about 1.5 mm
+    assert exceeds is (_shooting_swing(8e3 if exceeds else 12e3, 1.0 if exceeds else 1.5) > LMAX)
+    result = run(
+        "simulate",
+        "--set",
+        override,
+        "--set",
+        f"simulation.periods={periods}",
+        "--set",
+        "simulation.samples_per_period=32",
+        "--set",
+        "simulation.window_periods=2",
+        "--set",
+        "simulation.mms=none",
+        "--out",
+        tmp_path,
+        "--no-plot",
+    )
+    assert result.exit_code == 0, result.output
+    header, data = read_csv(tmp_path / "time_response.csv")
+    t, x = data[:, header.index("t [s]")], data[:, header.index("x [m]")]
+    window = t >= t[-1] * (1 - 2 / periods) - 1e-12  # the last 2 of `periods` periods
+    swing = float(np.ptp(x[window]))
+    doc = json.loads((tmp_path / "time_response.json").read_text())
+    num = doc["summary"]["numerical"]
+    # sampled at 32 points a period, the sampled extremes miss by at most 1 - cos(pi/32)
+    assert num["peak_to_peak"]["value"] == pytest.approx(swing, rel=5e-3)
+    assert (swing > LMAX) is exceeds
+    assert num["swing_exceeds_lmax"] is exceeds
+    found = [w for w in doc["warnings"] if "simulated swing" in w]
+    assert len(found) == exceeds
+    if found:
+        assert "exceeds the muscle length lmax = 74 mm" in found[0]
+        assert f"pamdyn: warning: {found[0]}" in _warnings_on_stderr(result)
+        assert "— swing exceeds the muscle length lmax = 74 mm" in result.stdout
+
+
+@pytest.mark.parametrize("ratio", [1.0, 2.0])
+def test_simulate_reports_the_floquet_verdict_and_warns_of_parametric_instability(tmp_path, ratio):
+    # Omega = 2 lies in the principal tongue (unstable), Omega = 1 does not; reference:
+    # the monodromy matrix by scipy solve_ivp (_monodromy_growth_rate)
+    rate = _monodromy_growth_rate(api_oscillator(ratio=ratio))
+    result = run(
+        "simulate",
+        *SMALL,
+        "--set",
+        f"pressure.frequency_ratio={ratio}",
+        "--out",
+        tmp_path,
+        "--no-plot",
+        "--json",
+    )
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    verdict = doc["summary"]["floquet"]
+    assert verdict["stable"] is (rate <= 0)
+    assert verdict["growth_rate"]["unit"] == "1/s"
+    assert verdict["growth_rate"]["value"] == pytest.approx(rate, rel=1e-6, abs=1e-9)
+    assert verdict["max_abs_multiplier"]["unit"] == "1"
+    found = [w for w in doc["warnings"] if w.startswith("parametric instability")]
+    assert len(found) == (rate > 0)
+    if found:
+        assert found[0] == (
+            "parametric instability: the motion grows without bound (growth rate "
+            f"{rate:+#.3g} 1/s); the window shows a transient"
+        )
+        assert f"pamdyn: warning: {found[0]}" in _warnings_on_stderr(result)
+
+
+def test_response_warns_when_the_largest_swing_exceeds_lmax_and_says_where_no_steady_state(
+    tmp_path,
+):
+    # 8 N/mm: at Omega = 1 (sampled: 0.5 + 10 * 0.05) the steady swing is about 1 m by
+    # shooting, far above lmax; Omega = 2 lies in the principal tongue (Floquet docstring)
+    assert _shooting_swing(8e3, 1.0) > LMAX
+    result = run(
+        "response",
+        *RESPONSE_SMALL,
+        "--set",
+        "system.stiffness=8 N/mm",
+        "--out",
+        tmp_path,
+        "--no-plot",
+    )
+    assert result.exit_code == 0, result.output
+    header, data = read_csv(tmp_path / "frequency_response.csv")
+    ptp = data[:, header.index("peak_to_peak [m]")]
+    f_hz = data[:, header.index("frequency [Hz]")]
+    doc = json.loads((tmp_path / "frequency_response.json").read_text())
+    s = doc["summary"]
+    k = int(np.nanargmax(ptp))
+    assert ptp[k] > LMAX
+    assert s["peak"]["swing_exceeds_lmax"] is True
+    over = f_hz[np.nan_to_num(ptp) > LMAX]
+    assert s["swing_exceeds_lmax_bands"][0]["lower"]["value"] == pytest.approx(over[0])
+    assert s["swing_exceeds_lmax_bands"][-1]["upper"]["value"] == pytest.approx(over[-1])
+    found = [w for w in doc["warnings"] if w.startswith("the largest steady swing")]
+    assert len(found) == 1
+    assert "exceeds the muscle length lmax = 74 mm" in found[0]
+    assert f"pamdyn: warning: {found[0]}" in _warnings_on_stderr(result)
+    assert "exceeds the muscle length lmax = 74 mm" in result.stdout.splitlines()[1]
+    bands = s["unstable_bands"]
+    assert any(b["lower_Omega"]["value"] < 2.0 < b["upper_Omega"]["value"] for b in bands)
+    assert s["no_steady_state"].startswith("no periodic steady state")
+    from pamdyn.units import format_quantity
+
+    for b in bands:
+        assert format_quantity(b["lower"]["value"], "Hz") in s["no_steady_state"]
+        assert format_quantity(b["upper"]["value"], "Hz") in s["no_steady_state"]
+
+
+def test_response_says_when_a_steady_state_exists_everywhere(tmp_path):
+    # Omega = 0.55 ... 0.9 holds no tongue wide enough to survive the damping: the exact
+    # Floquet scan (pamdyn.floquet) over 400 points of that range finds none
+    from pamdyn.floquet import floquet_analysis
+
+    base = api_oscillator()
+    import dataclasses
+
+    scan = floquet_analysis(dataclasses.replace(base, Omega=np.linspace(0.55, 0.9, 400)))
+    assert bool(np.all(scan.stable))
+    result = run(
+        "response",
+        "--set",
+        "response.points=21",
+        "--set",
+        "response.ratio_range=[0.55, 0.9]",
+        "--set",
+        "response.mms=false",
+        "--out",
+        tmp_path,
+        "--no-plot",
+        "--json",
+    )
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    assert doc["summary"]["unstable_bands"] == []
+    text = "a periodic steady state exists at every frequency of the sweep"
+    assert doc["summary"]["no_steady_state"] == text
+    plain = run(
+        "response",
+        "--set",
+        "response.points=21",
+        "--set",
+        "response.ratio_range=[0.55, 0.9]",
+        "--set",
+        "response.mms=false",
+        "--out",
+        tmp_path / "plain",
+        "--no-plot",
+    )
+    assert f"  {text}" in plain.stdout.splitlines()
+
+
+def test_case_show_checks_the_operating_point_and_warns_on_stderr():
+    # 8 N/mm at Omega = 1: the steady swing is about 1 m by shooting, above lmax = 74 mm
+    swing = _shooting_swing(8e3, 1.0)
+    assert swing > LMAX
+    shown = run("case", "show", "--set", "system.stiffness=8 N/mm")
+    assert shown.exit_code == 0, shown.output
+    assert "check at the case's excitation frequency" in shown.stdout
+    assert "— exceeds the muscle length lmax = 74 mm" in shown.stdout
+    assert "warning:" not in shown.stdout
+    warns = _warnings_on_stderr(shown)
+    assert any("exceeds the muscle length lmax = 74 mm" in w for w in warns)
+    assert all("at the case's excitation frequency" in w for w in warns)
+    doc = json.loads(run("case", "show", "--set", "system.stiffness=8 N/mm", "--json").stdout)
+    check = doc["operating_point_check"]
+    assert check["peak_to_peak"] == {"value": pytest.approx(swing, rel=1e-8), "unit": "m"}
+    assert check["swing_exceeds_lmax"] is True
+    assert check["floquet"]["stable"] is True
+    assert [f"pamdyn: warning: {w}" for w in doc["warnings"]] == warns
+
+
+@pytest.mark.parametrize(
+    ("override", "fragment"),
+    [
+        # Table 2 case 3: P0 = 70 kPa > Pm = 30 kPa
+        ("pressure.amplitude=70 kPa", "pamdyn: warning: pressure amplitude P0 exceeds"),
+        # Omega = 2: principal tongue; reference growth rate by the monodromy matrix
+        ("pressure.frequency_ratio=2", "parametric instability"),
+    ],
+)
+def test_case_show_warnings_go_to_stderr_like_the_other_commands(override, fragment):
+    result = run("case", "show", "--set", override)
+    assert result.exit_code == 0, result.output
+    assert "warning" not in result.stdout
+    assert any(fragment in w for w in _warnings_on_stderr(result))
+    if "frequency_ratio" in override:
+        rate = _monodromy_growth_rate(api_oscillator(ratio=2.0))
+        assert f"growth rate {rate:+#.3g} 1/s" in result.stderr
+        assert "trivial state UNSTABLE" in result.stdout
+
+
+def test_stability_summary_counts_follow_their_labels(tmp_path):
+    # STABILITY_SMALL: x = frequency ratio with 5 points, y = P0 with 4 points
+    result = run("stability", *STABILITY_SMALL, "--no-plot", "--out", tmp_path)
+    assert result.exit_code == 0, result.output
+    first = result.stdout.splitlines()[0]
+    assert first.startswith(
+        "stability chart: 4 x 5 points over pressure amplitude P0 (kPa) (y) by "
+        "frequency ratio Omega (x);"
+    )
+
+
+@pytest.mark.parametrize(
+    ("command", "extra", "advice"),
+    [
+        ("stability", [], "set stability.mms_orders=[1, 2] to draw the second-order curves"),
+        (
+            "stability",
+            ["--set", "stability.mms_orders=[1, 2]"],
+            "the second-order curves are drawn as well",
+        ),
+        ("response", ["--set", "response.mms=true"], "the second-order tongues are drawn as well"),
+    ],
+)
+def test_advice_names_the_case_file_key_not_the_python_argument(tmp_path, command, extra, advice):
+    # near Omega = 1 with Table 1, eps p1^2/2 = 0.1 * 0.1755^2 / 2 = 1.54e-3 > 0.3 p2 =
+    # 3.1e-4 (team notes' p1, p2): the first-order transition curves are flagged
+    small = {
+        "stability": [
+            "--set",
+            "stability.x=frequency_ratio",
+            "--set",
+            "stability.x_range=[0.9, 1.1]",
+            "--set",
+            "stability.x_points=3",
+            "--set",
+            "stability.y_points=2",
+        ],
+        "response": ["--set", "response.points=21", "--set", "response.ratio_range=[0.9, 1.1]"],
+    }[command]
+    result = run(command, *small, *extra, "--no-plot", "--out", tmp_path)
+    assert result.exit_code == 0, result.output
+    assert "order=2" not in result.stderr
+    flagged = [line for line in result.stderr.splitlines() if "not reliable" in line]
+    assert flagged
+    assert all(line.endswith(f"; {advice}.") for line in flagged)
+
+
+@pytest.mark.parametrize(
+    ("given", "hint"),
+    [
+        (["--set", "system.stiffness=8"], True),
+        (["--set", "system.stiffness=1 N/mm"], False),
+        ("file: stiffness = 8", True),
+        ('file: stiffness = "1 N/mm"', False),
+    ],
+)
+def test_too_soft_spring_with_a_bare_number_hints_at_si_units(tmp_path, given, hint):
+    # 8 N/m and 1 N/mm are both below the muscle's softening at 30 kPa, about -2.41 N/mm
+    # (muscle.py docstring): no equilibrium
+    if isinstance(given, str):
+        case = tmp_path / "case.toml"
+        case.write_text(f"[system]\n{given.removeprefix('file: ')}\n")
+        given = [case]
+    result = run("steady", *given, "--out", tmp_path / "out", "--no-plot")
+    assert result.exit_code == 2, result.output
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1
+    assert "too soft" in lines[0]
+    assert ('(bare numbers are SI: did you mean "8 N/mm"?).' in lines[0]) is hint
+    if hint:
+        assert lines[0].endswith(".")
