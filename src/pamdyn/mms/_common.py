@@ -156,6 +156,27 @@ def effective_forcing(osc: NondimensionalOscillator, variant: str) -> EffectiveF
     exactly, :math:`\ddot y + 2\varepsilon\mu\dot y + [1+\varepsilon(\dots)]y =
     \varepsilon[(f_2 - \varepsilon p_1 f_1)\sin\Omega\tau - \varepsilon p_2 f_1
     \cos 2\Omega\tau]` (derived in `pamdyn.mms.symbolic`).
+
+    ``"paper"``: :math:`x_r = 0`, :math:`c_0 = f_1`, :math:`c_1 = f_2`,
+    :math:`c_2 = 0` (Eq. 7 as it stands).
+
+    Parameters
+    ----------
+    osc : NondimensionalOscillator
+        The Eq. (7) coefficients; array fields broadcast.
+    variant : {"offset", "paper"}
+        The treatment of the static offset (see the module docstring).
+
+    Returns
+    -------
+    EffectiveForcing
+        :math:`x_r, c_0, c_1, c_2` in units of the oscillator's length scale,
+        with the broadcast shape of the fields of `osc`.
+
+    Raises
+    ------
+    ValueError
+        If `variant` is not ``"offset"`` or ``"paper"``.
     """
     check_variant(variant)
     e = np.asarray(osc.eps)

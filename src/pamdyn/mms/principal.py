@@ -51,6 +51,22 @@ def matrix(mu: FloatArray, p1: FloatArray, p2: FloatArray, sigma: FloatArray) ->
     r"""Return the slow-flow matrix :math:`(m_{11}, m_{12}, m_{21}, m_{22})` (per :math:`T_1`).
 
     Cartesian form of Eqs. (12)-(13); `p2` does not enter at first order.
+
+    Parameters
+    ----------
+    mu : ndarray
+        Damping ratio μ of Eq. (7) (>= 0).
+    p1, p2 : ndarray
+        Parametric coefficients of Eq. (7) (dimensionless); `p2` does not
+        enter at first order and is accepted for a common signature.
+    sigma : ndarray
+        Detuning σ = (Ω - 2)/ε (dimensionless, any sign).
+
+    Returns
+    -------
+    m11, m12, m21, m22 : ndarray
+        The entries, in units of 1/:math:`T_1`, with the broadcast shape of the
+        inputs (see `pamdyn.mms._common.SlowFlowMatrix`).
     """
     del p2  # p2 is not resonant near Omega = 2 at first order
     m11 = -mu + p1 / 4.0 + 0.0 * sigma  # Eq. (12)
@@ -61,7 +77,19 @@ def matrix(mu: FloatArray, p1: FloatArray, p2: FloatArray, sigma: FloatArray) ->
 
 
 def forcing(c1: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Return the slow-flow forcing, zero at principal resonance (Eq. 12)."""
+    r"""Return the slow-flow forcing, zero at principal resonance (Eq. 12).
+
+    Parameters
+    ----------
+    c1 : ndarray
+        The :math:`\sin\Omega\tau` forcing coefficient (units of the length
+        scale); it is not resonant near Ω = 2 and only sets the shape.
+
+    Returns
+    -------
+    b1, b2 : ndarray
+        Zeros with the shape of `c1` (two separate arrays).
+    """
     z = np.zeros_like(np.asarray(c1, dtype=np.float64))
     return z, z.copy()
 
@@ -84,6 +112,28 @@ def basis(
     :math:`Q = \sin\theta + \varepsilon(-\tfrac{p_1}{16}\cos 3\theta + \tfrac{p_2}{48}
     \sin 5\theta - \tfrac{p_2}{16}\sin 3\theta)`,
     :math:`R = \varepsilon(c_0 - \tfrac{c_1}{3}\sin 2\theta - \tfrac{c_2}{15}\cos 4\theta)`.
+
+    Parameters
+    ----------
+    tau : ndarray
+        Nondimensional time τ = ω0 t.
+    Omega : ndarray
+        Frequency ratio Ω = Ω̄/ω0 (> 0), near 2.
+    eps : ndarray
+        Bookkeeping parameter ε of Eq. (7) (> 0, small).
+    p1, p2 : ndarray
+        Parametric coefficients of Eq. (7) (dimensionless).
+    c0, c1, c2 : ndarray
+        Effective forcing of the first-order problem, in units of the length
+        scale (see `pamdyn.mms._common.effective_forcing`).
+
+    Returns
+    -------
+    P, Q, R, dP, dQ, dR : ndarray
+        The basis functions and their derivatives d/dτ at fixed :math:`(p, q)`,
+        all with the broadcast shape (see `pamdyn.mms._common.ResponseBasis`);
+        `R` and `dR` are in units of the length scale, `P` and `Q` are
+        dimensionless.
     """
     th = 0.5 * Omega * tau
     w = 0.5 * Omega

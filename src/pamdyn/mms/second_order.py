@@ -47,7 +47,27 @@ __all__ = ["hill_coefficients", "transition_u"]
 def hill_coefficients(
     resonance: str, eps: FloatArray, p1: FloatArray, p2: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
-    r"""Return :math:`(L, K^2)` of the second-order reduced Hill determinant."""
+    r"""Return :math:`(L, K^2)` of the second-order reduced Hill determinant.
+
+    See the module docstring for the formulas of each resonance (from Eq. (7)).
+
+    Parameters
+    ----------
+    resonance : {"simple", "principal"}
+        Ω near 1 or near 2.  Any value other than ``"simple"`` is treated as
+        ``"principal"`` (not checked here; callers check it).
+    eps : ndarray
+        Bookkeeping parameter ε of Eq. (7) (> 0, small).
+    p1, p2 : ndarray
+        Parametric coefficients of Eq. (7) (dimensionless); broadcast with `eps`.
+
+    Returns
+    -------
+    L, K2 : ndarray
+        The shifted centre :math:`L` and the squared coupling :math:`K^2` of
+        :math:`(L - u)^2 + 4\varepsilon^2\mu^2u - K^2 = 0`, dimensionless, with
+        the broadcast shape of the inputs.
+    """
     if resonance == "simple":
         s = p1**2 / 6.0 - p2**2 / 32.0  # second-order frequency shift, Omega ~ 1
         K = eps * p2 / 2.0 + eps**2 * p1**2 / 4.0  # p2 direct + p1 through k = 0, +-2
@@ -60,7 +80,31 @@ def hill_coefficients(
 def transition_u(
     resonance: str, eps: FloatArray, mu: FloatArray, p1: FloatArray, p2: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
-    r"""Return the roots :math:`u_- \le u_+` of the reduced determinant (NaN: no tongue)."""
+    r"""Return the roots :math:`u_- \le u_+` of the reduced determinant (NaN: no tongue).
+
+    The roots of :math:`(L - u)^2 + 4\varepsilon^2\mu^2u - K^2 = 0` with
+    :math:`u = (\Omega/n)^2` (`hill_coefficients`); the transition curves are
+    :math:`\Omega = n\sqrt{u_\pm}`.
+
+    Parameters
+    ----------
+    resonance : {"simple", "principal"}
+        Ω near 1 (n = 1) or near 2 (n = 2).  Any value other than ``"simple"``
+        is treated as ``"principal"`` (not checked here).
+    eps : ndarray
+        Bookkeeping parameter ε of Eq. (7) (> 0, small).
+    mu : ndarray
+        Damping ratio μ of Eq. (7) (>= 0).
+    p1, p2 : ndarray
+        Parametric coefficients of Eq. (7) (dimensionless).
+
+    Returns
+    -------
+    u_lo, u_hi : ndarray
+        :math:`u_- \le u_+` (dimensionless, > 0), with the broadcast shape of
+        the inputs; NaN where the discriminant is negative (damping closes the
+        tongue) or a root is not positive.
+    """
     L, K2 = hill_coefficients(resonance, eps, p1, p2)
     em2 = (eps * mu) ** 2
     disc = K2 - 4.0 * em2 * L + 4.0 * em2**2

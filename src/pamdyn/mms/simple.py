@@ -51,6 +51,22 @@ def matrix(mu: FloatArray, p1: FloatArray, p2: FloatArray, sigma: FloatArray) ->
 
     The Cartesian slow flow is :math:`(p, q)' = M(p, q) + b`, Eqs. (9)-(10)
     corrected.  `p1` does not enter at first order.
+
+    Parameters
+    ----------
+    mu : ndarray
+        Damping ratio μ of Eq. (7) (>= 0).
+    p1, p2 : ndarray
+        Parametric coefficients of Eq. (7) (dimensionless); `p1` does not
+        enter at first order and is accepted for a common signature.
+    sigma : ndarray
+        Detuning σ = (Ω - 1)/ε (dimensionless, any sign).
+
+    Returns
+    -------
+    m11, m12, m21, m22 : ndarray
+        The entries, in units of 1/:math:`T_1`, with the broadcast shape of the
+        inputs (see `pamdyn.mms._common.SlowFlowMatrix`).
     """
     del p1  # p1 acts only at second order near Omega = 1
     m11 = -mu + 0.0 * sigma  # Eq. (9)
@@ -61,7 +77,19 @@ def matrix(mu: FloatArray, p1: FloatArray, p2: FloatArray, sigma: FloatArray) ->
 
 
 def forcing(c1: FloatArray) -> tuple[FloatArray, FloatArray]:
-    r"""Return the slow-flow forcing :math:`b = (-c_1/2, 0)`, Eq. (9)."""
+    r"""Return the slow-flow forcing :math:`b = (-c_1/2, 0)`, Eq. (9).
+
+    Parameters
+    ----------
+    c1 : ndarray
+        The resonant :math:`\sin\Omega\tau` forcing coefficient, in units of
+        the length scale (see `pamdyn.mms._common.effective_forcing`).
+
+    Returns
+    -------
+    b1, b2 : ndarray
+        :math:`-c_1/2` and zeros of the same shape, per :math:`T_1`.
+    """
     return np.asarray(-c1 / 2.0), np.zeros_like(np.asarray(c1))  # Eq. (9)
 
 
@@ -82,6 +110,30 @@ def basis(
     - \tfrac{p_1}{6}\cos 2\theta + \tfrac{p_2}{16}\sin 3\theta)`,
     :math:`R = \varepsilon(c_0 - \tfrac{c_2}{3}\cos 2\theta)`, :math:`\theta = \Omega\tau`.
     All arguments broadcast; the derivatives are taken at fixed :math:`(p, q)`.
+
+    Parameters
+    ----------
+    tau : ndarray
+        Nondimensional time τ = ω0 t.
+    Omega : ndarray
+        Frequency ratio Ω = Ω̄/ω0 (> 0), near 1.
+    eps : ndarray
+        Bookkeeping parameter ε of Eq. (7) (> 0, small).
+    p1, p2 : ndarray
+        Parametric coefficients of Eq. (7) (dimensionless).
+    c0, c1, c2 : ndarray
+        Effective forcing of the first-order problem, in units of the length
+        scale (see `pamdyn.mms._common.effective_forcing`).  `c1` is
+        resonant: it enters the slow flow (`forcing`), not :math:`x_1`, and is
+        not used here.
+
+    Returns
+    -------
+    P, Q, R, dP, dQ, dR : ndarray
+        The basis functions and their derivatives d/dτ at fixed :math:`(p, q)`,
+        all with the broadcast shape (see `pamdyn.mms._common.ResponseBasis`);
+        `R` and `dR` are in units of the length scale, `P` and `Q` are
+        dimensionless.
     """
     del c1  # resonant: enters the slow flow, not x1
     th = Omega * tau

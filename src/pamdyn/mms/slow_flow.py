@@ -88,7 +88,22 @@ class SlowFlow:
         check_variant(self.variant)
 
     def cartesian(self, p: ArrayLike, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """Return :math:`(dp/dT_1, dq/dT_1)` at the Cartesian state `(p, q)`."""
+        r"""Return :math:`(dp/dT_1, dq/dT_1)` at the Cartesian state `(p, q)`.
+
+        Eqs. (9)-(10) or (12)-(13) in Cartesian form: :math:`M(p, q) + b`.
+
+        Parameters
+        ----------
+        p, q : array_like
+            Cartesian amplitudes of :math:`x_0 = p\cos\theta + q\sin\theta`
+            (units of the length scale); broadcast against the oscillator shape.
+
+        Returns
+        -------
+        dp, dq : ndarray
+            The derivatives per unit slow time :math:`T_1 = \varepsilon\tau`,
+            with the broadcast shape.
+        """
         p_, q_ = np.asarray(p, dtype=np.float64), np.asarray(q, dtype=np.float64)
         return (
             np.asarray(self.m11 * p_ + self.m12 * q_ + self.b1),
@@ -99,6 +114,21 @@ class SlowFlow:
         r"""Return :math:`(da/dT_1, d\gamma/dT_1)` at the polar state, Eqs. (9)-(10), (12)-(13).
 
         Singular at :math:`a = 0` when the resonance is forced (use `cartesian`).
+
+        Parameters
+        ----------
+        a : array_like
+            Amplitude :math:`a` of :math:`x_0 = a\cos(\theta - \gamma)` (units of
+            the length scale, >= 0).
+        gamma : array_like
+            Phase :math:`\gamma` in rad; broadcasts against `a`.
+
+        Returns
+        -------
+        da, dgamma : ndarray
+            :math:`da/dT_1` (length scale per unit :math:`T_1`) and
+            :math:`d\gamma/dT_1` (rad per unit :math:`T_1`); `dgamma` is inf or
+            NaN where ``a == 0`` (no warning is raised).
         """
         a_, g = np.asarray(a, dtype=np.float64), np.asarray(gamma, dtype=np.float64)
         c, s = np.cos(g), np.sin(g)

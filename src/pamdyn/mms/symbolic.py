@@ -94,7 +94,18 @@ class MMSDerivation:
     transition_condition: Any = field(default=None)
 
     def equations(self) -> dict[str, Any]:
-        """Return the derived equations as a name -> SymPy ``Eq`` mapping."""
+        """Return the derived equations as a name -> SymPy ``Eq`` mapping.
+
+        Returns
+        -------
+        dict of str to sympy.Eq
+            In order: ``"Eq. (7)"`` (the equation, ``= 0``), the Cartesian slow
+            flow ``"dp/dT1"``, ``"dq/dT1"``, the polar slow flow ``"da/dT1"``,
+            ``"dgamma/dT1"``, the first-order correction ``"x1"`` and
+            ``"x1 (polar)"``, the response ``"x"``, the effective forcing
+            ``"c0"``, ``"c1"``, ``"c2"`` and, for a second-order derivation,
+            ``"transition"`` (the transition-curve condition, ``= 0``).
+        """
         import sympy as sp
 
         s = self.symbols
@@ -116,13 +127,27 @@ class MMSDerivation:
         return out
 
     def latex(self) -> str:
-        """Return the derived equations as LaTeX, one ``name: equation`` per line."""
+        """Return the derived equations as LaTeX, one ``name: equation`` per line.
+
+        Returns
+        -------
+        str
+            One line per entry of `equations`, in its order, without a trailing
+            newline.
+        """
         import sympy as sp
 
         return "\n".join(f"{k}: {sp.latex(v)}" for k, v in self.equations().items())
 
     def pretty(self) -> str:
-        """Return the derived equations pretty-printed (Unicode)."""
+        """Return the derived equations pretty-printed (Unicode).
+
+        Returns
+        -------
+        str
+            Each entry of `equations` as ``name:`` and its multi-line Unicode
+            rendering, entries separated by a blank line.
+        """
         import sympy as sp
 
         return "\n\n".join(

@@ -162,11 +162,40 @@ class TransitionCurves:
 def transition_curves(
     oscillator: NondimensionalOscillator, resonance: str = "principal", order: int = 1
 ) -> TransitionCurves:
-    """Return `transition_frequencies` as a `TransitionCurves` record (Hz via properties).
+    r"""Return `transition_frequencies` as a `TransitionCurves` record (Hz via properties).
 
     Build `oscillator` as a family over the swept parameter (e.g.
     ``NondimensionalOscillator.from_system(system, HarmonicPressure(mean=..,
     amplitude=P0_array, ...))``) to get the curves in the (frequency, parameter) plane.
+
+    Parameters
+    ----------
+    oscillator : NondimensionalOscillator
+        Eq. (7); a broadcast family gives one pair of bounds per member.  Its own
+        `Omega` is ignored; its `omega0` (rad/s) converts the bounds to Hz.
+    resonance : {"principal", "simple"}, optional
+        Tongue near :math:`\Omega = 2` (default, Eqs. 12-13) or
+        :math:`\Omega = 1` (Eqs. 9-10).
+    order : {1, 2}, optional
+        First-order multiple scales (default) or the second-order Hill
+        expansion (`pamdyn.mms.second_order`).
+
+    Returns
+    -------
+    TransitionCurves
+        The nondimensional bounds (NaN where damping closes the tongue), with
+        `TransitionCurves.frequency_lower_hz` and
+        `TransitionCurves.frequency_upper_hz` in Hz.
+
+    Raises
+    ------
+    ValueError
+        If `resonance` or `order` is not one of the allowed values.
+
+    Warns
+    -----
+    ModelValidityWarning
+        As `transition_frequencies`.
     """
     lo, hi = transition_frequencies(oscillator, resonance, order)
     return TransitionCurves(
