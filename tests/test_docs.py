@@ -177,7 +177,6 @@ KNOWN_INCOMPLETE = frozenset(
         "pamdyn.charts.StabilityChart",
         "pamdyn.cli.app",
         "pamdyn.cli.main",
-        "pamdyn.oscillator.NondimensionalOscillator",
         "pamdyn.paper.Erratum",
         "pamdyn.paper.FigureSpec",
         "pamdyn.paper.LONG_RUN_WINDOW",

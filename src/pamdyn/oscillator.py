@@ -206,10 +206,20 @@ class NondimensionalOscillator:
         return cls.from_equation(system.equation(pressure), eps=eps, length=length)
 
     def to_equation(self) -> DimensionalEquation:
-        """Return the dimensional Eq. (3) that this oscillator nondimensionalises.
+        r"""Return the dimensional Eq. (3) that this oscillator nondimensionalises.
 
         The inverse of `from_equation`: ``from_equation(o.to_equation(), eps=o.eps,
         length=o.length)`` reproduces `o` to rounding.
+
+        Returns
+        -------
+        DimensionalEquation
+            The coefficients of Eq. (3) in SI: damping rate :math:`2\varepsilon\mu
+            \omega_0` (1/s), stiffnesses per unit mass :math:`K_0 = \omega_0^2`,
+            :math:`K_1 = \varepsilon p_1\omega_0^2`, :math:`K_2 = \varepsilon
+            p_2\omega_0^2` (1/s²), forces per unit mass :math:`F_0 = \varepsilon
+            f_1\omega_0^2L`, :math:`F_1 = \varepsilon f_2\omega_0^2L` (m/s²) and the
+            excitation frequency :math:`\Omega\omega_0` (rad/s).
         """
         e = np.asarray(self.eps)
         w = np.asarray(self.omega0)
@@ -248,7 +258,22 @@ class NondimensionalOscillator:
         return as_real(np.asarray(self.Omega) * np.asarray(self.omega0))
 
     def stiffness(self, tau: ArrayLike) -> Real:
-        r"""Return the time-varying stiffness :math:`1 + \varepsilon(p_1\sin\Omega\tau + p_2\cos 2\Omega\tau)`."""  # noqa: E501
+        r"""Return the time-varying stiffness :math:`1 + \varepsilon(p_1\sin\Omega\tau + p_2\cos 2\Omega\tau)`.
+
+        The coefficient of :math:`x` in Eq. (7).
+
+        Parameters
+        ----------
+        tau : array_like
+            Nondimensional time :math:`\tau = \omega_0 t`; broadcasts against
+            the oscillator's shape.
+
+        Returns
+        -------
+        float or ndarray
+            The dimensionless stiffness (in units of :math:`m\omega_0^2`), with
+            the broadcast shape; negative where the muscle overcomes the spring.
+        """  # noqa: E501
         t = np.asarray(tau, dtype=np.float64)
         W = np.asarray(self.Omega)
         return as_real(
@@ -258,7 +283,20 @@ class NondimensionalOscillator:
         )
 
     def forcing(self, tau: ArrayLike) -> Real:
-        r"""Return the right-hand side :math:`\varepsilon(f_1 + f_2\sin\Omega\tau)` of Eq. (7)."""
+        r"""Return the right-hand side :math:`\varepsilon(f_1 + f_2\sin\Omega\tau)` of Eq. (7).
+
+        Parameters
+        ----------
+        tau : array_like
+            Nondimensional time :math:`\tau = \omega_0 t`; broadcasts against
+            the oscillator's shape.
+
+        Returns
+        -------
+        float or ndarray
+            The forcing in units of the length scale (per unit :math:`\tau^2`),
+            with the broadcast shape.
+        """
         t = np.asarray(tau, dtype=np.float64)
         return as_real(
             np.asarray(self.eps)
@@ -267,25 +305,82 @@ class NondimensionalOscillator:
 
     # ------------------------------------------------------------- conversions
     def to_time(self, tau: ArrayLike) -> Real:
-        r"""Convert nondimensional time τ to seconds, :math:`t = \tau/\omega_0`."""
+        r"""Convert nondimensional time τ to seconds, :math:`t = \tau/\omega_0`.
+
+        Parameters
+        ----------
+        tau : array_like
+            Nondimensional time τ.
+
+        Returns
+        -------
+        float or ndarray
+            Time in s, broadcast against `omega0`.
+        """
         return as_real(np.asarray(tau, dtype=np.float64) / np.asarray(self.omega0))
 
     def to_tau(self, t: ArrayLike) -> Real:
-        r"""Convert time in seconds to τ, :math:`\tau = \omega_0 t`."""
+        r"""Convert time in seconds to τ, :math:`\tau = \omega_0 t`.
+
+        Parameters
+        ----------
+        t : array_like
+            Time in s.
+
+        Returns
+        -------
+        float or ndarray
+            Nondimensional time τ, broadcast against `omega0`.
+        """
         return as_real(np.asarray(t, dtype=np.float64) * np.asarray(self.omega0))
 
     def to_displacement(self, x: ArrayLike) -> Real:
-        """Convert nondimensional displacement to metres, :math:`L x`."""
+        """Convert nondimensional displacement to metres, :math:`L x`.
+
+        Parameters
+        ----------
+        x : array_like
+            Displacement in units of the length scale `length`.
+
+        Returns
+        -------
+        float or ndarray
+            Displacement in m, broadcast against `length`.
+        """
         return as_real(np.asarray(x, dtype=np.float64) * np.asarray(self.length))
 
     def to_velocity(self, v: ArrayLike) -> Real:
-        r"""Convert :math:`dx/d\tau` to m/s, :math:`L\omega_0\,dx/d\tau`."""
+        r"""Convert :math:`dx/d\tau` to m/s, :math:`L\omega_0\,dx/d\tau`.
+
+        Parameters
+        ----------
+        v : array_like
+            Nondimensional velocity :math:`dx/d\tau` (length scale per unit τ).
+
+        Returns
+        -------
+        float or ndarray
+            Velocity in m/s, broadcast against `length` and `omega0`.
+        """
         return as_real(
             np.asarray(v, dtype=np.float64) * np.asarray(self.length) * np.asarray(self.omega0)
         )
 
     def from_displacement(self, x_m: ArrayLike) -> Real:
-        """Convert a displacement in metres to units of the length scale."""
+        """Convert a displacement in metres to units of the length scale.
+
+        The inverse of `to_displacement`.
+
+        Parameters
+        ----------
+        x_m : array_like
+            Displacement in m.
+
+        Returns
+        -------
+        float or ndarray
+            Displacement :math:`x_m/L` (dimensionless), broadcast against `length`.
+        """
         return as_real(np.asarray(x_m, dtype=np.float64) / np.asarray(self.length))
 
     # ---------------------------------------------------------------- validity
