@@ -549,8 +549,10 @@ def case_show(
 
     Shows every parameter in its unit and whether it came from the file or from
     Table 1, then ω0 (rad/s and Hz), the excitation frequency, the damping
-    coefficient, the static offset, the ε-scaled coefficients of Eq. (7) and the
-    model-validity warnings.
+    coefficient, the static offset, the ε-scaled coefficients of Eq. (7), then a
+    check at the case's own excitation frequency (the exact steady swing against
+    the muscle length lmax, P0 against Pm, the Floquet verdict on the trivial
+    state) and the model-validity warnings (on stderr, as "pamdyn: warning:").
     """
     with _handled(debug):
         case = _load(case_file, set_)
@@ -712,8 +714,11 @@ def simulate(
     (simulation.mms = 'auto' | 'simple' | 'principal' | 'none').  Writes
     time_response.csv (t [s], tau [1], x [m], v [m/s], and x_mms, v_mms),
     time_response.json (the resolved case, derived values, mean and amplitude
-    over the last simulation.window_periods periods) and the time response with
-    its phase portrait (time_response.png and/or .svg).
+    over the last simulation.window_periods periods, the Floquet verdict on the
+    trivial state) and the time response with its phase portrait
+    (time_response.png and/or .svg).  Warns when the swing over the window
+    exceeds the muscle length lmax, and when the trivial state is parametrically
+    unstable (then the window shows a transient that grows without bound).
     """
     with _handled(debug):
         formats, case, outdir = _prepare(fmt, case_file, set_, out)
