@@ -80,11 +80,11 @@ def steady_amplitudes() -> None:
 
 def search(resonance: paper.Resonance, quick: bool, top: int) -> None:
     """Score the grid of definitions for one resonance and print the best."""
-    sigmas = (0.0,) if quick else (-1.0, -0.5, 0.0, 0.5, 1.0)
-    step = 0.5 if quick else 0.25
-    grid = paper.definition_grid(
-        sigmas=sigmas, window_ends=tuple(float(T) for T in np.arange(2.0, 60.01, step))
-    )
+    choices = dict(paper.SEARCH_CHOICES)  # the grid the report counts (paper.search_size)
+    if quick:
+        choices["sigmas"] = (0.0,)
+        choices["window_ends"] = tuple(float(T) for T in np.arange(2.0, 60.01, 0.5))
+    grid = paper.definition_grid(**choices)
     t0 = time.perf_counter()
     scores = paper.search_definitions(resonance, grid)
     elapsed = time.perf_counter() - t0

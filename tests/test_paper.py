@@ -9,6 +9,7 @@ damped linear oscillator); and the paper's printed numbers with a stated toleran
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 import numpy as np
 import pytest
@@ -24,7 +25,7 @@ FIT_CASES = (1, 2, 4, 5)
 @pytest.mark.parametrize("number", sorted(TABLE2))
 def test_table2_data_matches_an_independent_transcription(number: int) -> None:
     # tests/paper_values.py was typed from the paper separately from data/paper.toml
-    ref = TABLE2[number]
+    ref: dict[str, Any] = TABLE2[number]  # type: ignore[assignment, unused-ignore]
     case = DATA.case(number)
     assert case.stiffness == pytest.approx(ref["k"] * 1e3)
     assert pytest.approx(ref["P0"] * 1e3) == case.P0
@@ -272,3 +273,87 @@ def test_investigation_script_reruns_and_ranks_the_stated_definitions_near_the_t
     ranks = [int(r) for r in re.findall(r"rank (\d+) of", out)]
     assert len(ranks) == 2
     assert max(ranks) <= 5
+
+
+# ------------------------------------------------------- how much of the match is a fit
+@pytest.mark.parametrize(
+    "choices",
+    [
+        {"sigmas": (0.0,), "window_ends": (9.0, 22.0)},
+        {"dampings": ("2*mu",), "measures": ("mean-minus-min", "half-range")},
+    ],
+)
+def test_search_size_counts_the_readings_of_the_grid(
+    choices: dict[str, Any],
+) -> None:
+    # reference: the grid itself, built and counted
+    assert paper.search_size(choices) == len(paper.definition_grid(**choices))
+
+
+def test_the_full_search_is_the_one_the_docs_describe() -> None:
+    # docs/reproduction.md: 2 initial states x 2 dampings x 2 f2 signs x 2 forcings x
+    # 5 detunings x T = 2 ... 60 tau in steps of 0.25 (233 values) x 5 measures
+    assert paper.search_size() == 2 * 2 * 2 * 2 * 5 * 233 * 5
+
+
+@pytest.fixture(scope="module", params=paper.RESONANCES)
+def evidence(request: pytest.FixtureRequest) -> paper.FitEvidence:
+    return paper.fit_evidence(request.param)
+
+
+def test_fit_evidence_scores_the_stated_reading(evidence: paper.FitEvidence) -> None:
+    assert evidence.stated.definition == paper.paper_definition(evidence.resonance)  # type: ignore[arg-type]
+    assert evidence.searched == paper.search_size()
+
+
+def test_fit_evidence_best_printed_reading_is_eq7_as_printed(
+    evidence: paper.FitEvidence,
+) -> None:
+    best, same = evidence.printed_best, evidence.printed_same_window
+    for d in (best.definition, same.definition):
+        assert (d.damping, d.forcing) == ("2*eps*mu", "eq7")
+    # the best of the searched readings is no worse than the one at the stated window
+    assert best.score <= same.score
+    # the stated reading departs from the printed equation, so it fits better
+    assert evidence.stated.score < best.score
+
+
+def test_fit_evidence_names_the_fitted_window(evidence: paper.FitEvidence) -> None:
+    T = paper.paper_definition(evidence.resonance).window_end  # type: ignore[arg-type]
+    assert f"window end T = {T:g} tau" in evidence.choices
+
+
+@pytest.mark.parametrize(
+    ("measure", "expected"),
+    [
+        ("mean-minus-min", "mean - min, first 9 tau"),
+        ("half-range", "(max - min)/2, first 9 tau"),
+        ("half-range-last-period", "(max - min)/2, last period before 9 tau"),
+    ],
+)
+def test_amplitude_label_names_measure_and_window(measure: str, expected: str) -> None:
+    d = paper.TransientDefinition(window_end=9.0, measure=measure)  # type: ignore[arg-type]
+    assert d.amplitude_label == expected
+
+
+def _dop853_turnaround(osc: object, periods: int, spp: int) -> float:
+    from pamdyn.simulate import simulate
+
+    r = simulate(osc, periods=periods, samples_per_period=spp, rtol=1e-9, atol=1e-10)  # type: ignore[arg-type]
+    x = np.asarray(r.x)[: periods * spp].reshape(periods, spp)
+    return float(np.argmin(x.max(1) - x.min(1))) * 2 * np.pi / float(osc.excitation_frequency)  # type: ignore[attr-defined]
+
+
+def test_swing_turnaround_matches_a_direct_integration() -> None:
+    # reference: DOP853 integration of the same equation (a second method; the function
+    # under test propagates with the monodromy matrix)
+    osc = paper.case_oscillator(DATA.case(1), "principal")
+    ref = _dop853_turnaround(osc, 1000, 16)
+    period = 2 * np.pi / float(osc.excitation_frequency)
+    assert float(paper.swing_turnaround(osc, periods=1000)) == pytest.approx(ref, abs=period)
+
+
+def test_swing_turnaround_is_nan_while_still_shrinking() -> None:
+    # case 1 at Omega = 2 shrinks for hundreds of periods (ref: the test above, ~800)
+    osc = paper.case_oscillator(DATA.case(1), "principal")
+    assert np.isnan(paper.swing_turnaround(osc, periods=100))

@@ -17,6 +17,8 @@ import pytest
 
 from pamdyn import paper, report, reproduce
 
+Run = tuple[reproduce.ReproductionResult, list[tuple[str, float]]]
+
 EXPECTED_FILES = {
     "table2.csv",
     "table2.md",
@@ -32,7 +34,7 @@ EXPECTED_FILES = {
 
 
 @pytest.fixture(scope="module")
-def run(tmp_path_factory: pytest.TempPathFactory) -> tuple[reproduce.ReproductionResult, list]:
+def run(tmp_path_factory: pytest.TempPathFactory) -> Run:
     mp = pytest.MonkeyPatch()
     mp.setattr(reproduce, "LONG_RUN_PERIODS", 40)
     mp.setattr(reproduce, "FIGURE_PERIODS", {"simple": 6, "principal": 8})
@@ -48,14 +50,14 @@ def run(tmp_path_factory: pytest.TempPathFactory) -> tuple[reproduce.Reproductio
     return result, calls
 
 
-def test_writes_every_file(run: tuple[reproduce.ReproductionResult, list]) -> None:
+def test_writes_every_file(run: Run) -> None:
     result, _ = run
     assert {p.name for p in result.files} == EXPECTED_FILES
     assert all(p.exists() and p.stat().st_size > 0 for p in result.files)
 
 
 def test_progress_runs_from_0_to_1_in_order(
-    run: tuple[reproduce.ReproductionResult, list],
+    run: Run,
 ) -> None:
     _, calls = run
     fractions = [f for _, f in calls]
@@ -65,7 +67,7 @@ def test_progress_runs_from_0_to_1_in_order(
 
 
 def test_returns_elapsed_time_and_both_resonances(
-    run: tuple[reproduce.ReproductionResult, list],
+    run: Run,
 ) -> None:
     result, _ = run
     assert result.elapsed_s > 0
@@ -75,7 +77,7 @@ def test_returns_elapsed_time_and_both_resonances(
 
 
 def test_csv_has_ten_rows_with_units_in_headers(
-    run: tuple[reproduce.ReproductionResult, list],
+    run: Run,
 ) -> None:
     result, _ = run
     lines = [
@@ -90,7 +92,7 @@ def test_csv_has_ten_rows_with_units_in_headers(
     assert "Floquet growth rate [1/s]" in rows[0]
 
 
-def test_html_report_is_self_contained(run: tuple[reproduce.ReproductionResult, list]) -> None:
+def test_html_report_is_self_contained(run: Run) -> None:
     result, _ = run
     text = (result.out_dir / "report.html").read_text()
     assert text.count("data:image/png;base64,") == 3
@@ -100,7 +102,7 @@ def test_html_report_is_self_contained(run: tuple[reproduce.ReproductionResult, 
 
 
 def test_markdown_report_links_the_figures(
-    run: tuple[reproduce.ReproductionResult, list],
+    run: Run,
 ) -> None:
     result, _ = run
     text = (result.out_dir / "report.md").read_text()
@@ -110,7 +112,7 @@ def test_markdown_report_links_the_figures(
 
 
 def test_steady_column_matches_the_resonant_closed_form(
-    run: tuple[reproduce.ReproductionResult, list],
+    run: Run,
 ) -> None:
     # closed form at Omega = 1: a damped oscillator with forcing eps*(f2 - p1*eps*f1) sin(tau)
     # (Eq. 7's parametric term acting on the offset) has amplitude |F|/(2*eps*mu); first order
@@ -137,7 +139,7 @@ def test_missing_dependency_is_marked_not_available(monkeypatch: pytest.MonkeyPa
 
 
 def test_report_renderers_escape_and_embed() -> None:
-    blocks = [
+    blocks: list[report.Block] = [
         report.Heading(text="A <b> & `code`", level=2),
         report.Table(header=("x [mm]",), rows=(("1|2",),)),
         report.Image(filename="f.png", data=b"\x89PNG", mime="image/png", caption="cap"),
@@ -188,3 +190,165 @@ def test_paper_figure_needs_a_panel() -> None:
 
     with pytest.raises(ValueError, match="panels"):
         plot_paper_figure([], title="T")
+
+
+# ------------------------------------------------ honesty: fit, definitions, notes
+def test_terminal_footnote_says_the_amplitude_match_is_a_fit(
+    run: Run,
+) -> None:
+    result, _ = run
+    table = result.table
+    assert table.count("FIT, not an independent validation") == 2
+    assert f"from {paper.search_size():,} readings" in table  # counted, not typed
+    for res in paper.RESONANCES:
+        T = paper.paper_definition(res).window_end
+        assert f"window end T = {T:g} tau" in table
+    assert "Eq. (7) as printed (damping 2*eps*mu*x', Eq. 7 forcing)" in table
+
+
+def test_report_names_the_amplitude_definition_in_the_table_header(
+    run: Run,
+) -> None:
+    result, _ = run
+    text = (result.out_dir / "report.md").read_text()
+    for res in paper.RESONANCES:
+        label = paper.paper_definition(res).amplitude_label
+        assert f"numerical amp. ({label}) [mm]" in text
+    assert "steady amp. ((max - min)/2) [mm]" in text
+    assert text.count("FIT, not an independent validation") == 2
+
+
+def test_csv_explains_the_long_run_growth_of_unstable_cases(
+    run: Run,
+) -> None:
+    result, _ = run
+    comments = [
+        ln for ln in (result.out_dir / "table2.csv").read_text().splitlines() if ln[:1] == "#"
+    ]
+    assert any("long-run growth per window" in c and "Floquet-unstable" in c for c in comments)
+    assert any("FIT" in c for c in comments)
+
+
+def test_steady_amplitude_of_an_unstable_case_is_marked(
+    run: Run,
+) -> None:
+    result, _ = run
+    simple = [r for r in result.results if r.resonance == "simple"]
+    col = report.table2_table(simple).header.index("steady amp. ((max - min)/2) [mm]")
+    rows = dict(
+        zip((r.case.number for r in simple), report.table2_table(simple).rows, strict=True)
+    )
+    stable = {r.case.number: r.floquet_stable for r in simple}
+    for n, row in rows.items():
+        assert row[col].endswith("(unstable: not reached)") == (stable[n] is False)
+    assert stable[3] is False  # case 3 is unstable at Omega = 1 (docs/errata.md, T5)
+
+
+def test_findings_numbers_follow_the_results(
+    run: Run,
+) -> None:
+    # move one printed mean by 5 %: the findings must report the new worst mean error
+    import dataclasses
+
+    result, _ = run
+    simple = [r for r in result.results if r.resonance == "simple"]
+    principal = [r for r in result.results if r.resonance == "principal"]
+    r1 = simple[0]
+    moved = dataclasses.replace(r1, static_mean=r1.reported_mean * 1.05)
+    defs: dict[str, paper.TransientDefinition] = {
+        res: paper.paper_definition(res) for res in paper.RESONANCES
+    }
+    items = report._findings([moved, *simple[1:]], principal, defs, None)
+    assert "within 5.0 % at both resonances" in items[0]
+
+
+def test_errata_ids_are_those_of_docs_errata() -> None:
+    import re
+
+    errata_md = Path(__file__).resolve().parents[1] / "docs" / "errata.md"
+    if not errata_md.exists():
+        pytest.skip("docs/errata.md not in this checkout")
+    documented = set(re.findall(r"^\| ([EMFT]\d+) \|", errata_md.read_text(), re.M))
+    ids = [e.id for e in paper.load_paper().errata]
+    assert set(ids) <= documented
+    assert {"E2", "E6", "E9"} <= set(ids)  # the ones the review found missing
+
+
+@pytest.mark.parametrize(
+    ("rate", "turn", "expected"),
+    [
+        (
+            0.096,
+            63.6,
+            "growth rate +0.096 1/s): from the static position the swing shrinks "
+            "until t = 64 s, then grows",
+        ),
+        (0.096, float("nan"), "not yet visible"),
+        (-0.2, 2.5, ""),
+        (None, 2.5, ""),
+    ],
+)
+def test_growth_note_of_unstable_cases(rate: float | None, turn: float, expected: str) -> None:
+    note = reproduce._growth_note(rate, turn)
+    assert (expected in note) if expected else note == ""
+
+
+def test_stability_map_hatches_negative_pressure() -> None:
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots()
+    ax.set_xlim(0, 14)
+    ax.set_ylim(0, 76)
+    reproduce._mark_negative_pressure(ax, 30.0)
+    hatched = [p for p in ax.patches if p.get_hatch()]
+    assert len(hatched) == 1
+    assert hatched[0].get_extents().height > 0
+    assert any("P0 > Pm: pressure goes negative" in t.get_text() for t in ax.texts)
+    assert ax.get_ylim() == (0, 76)
+    plt.close(fig)
+
+
+def test_stability_map_reaches_above_the_highest_case() -> None:
+    # so the markers of case 3 (P0 = 70 kPa, package data) are not cut at the top edge
+    top = max(c.P0 for c in paper.load_paper().cases)
+    assert reproduce.MAP_P0_PA.max() > top
+
+
+def test_palette_png_is_smaller_and_keeps_the_size(tmp_path: Path) -> None:
+    import io
+
+    import matplotlib.pyplot as plt
+    from PIL import Image
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    t = np.linspace(0, 200, 20000)
+    ax.plot(np.sin(t) * np.exp(-t / 100), np.cos(1.01 * t), lw=0.4)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90)
+    plt.close(fig)
+    png = buf.getvalue()
+    small = reproduce._palette_png(png)
+    assert len(small) <= len(png)
+    assert Image.open(io.BytesIO(small)).size == Image.open(io.BytesIO(png)).size
+
+
+def test_findings_quote_no_steady_amplitude_for_an_unstable_case(run: Run) -> None:
+    # an unstable case has no steady amplitude to quote (docs/reproduction.md): give case 3
+    # an absurd steady value and check the findings neither quote it nor hide the case
+    import dataclasses
+
+    result, _ = run
+    simple = [r for r in result.results if r.resonance == "simple"]
+    principal = [r for r in result.results if r.resonance == "principal"]
+    moved = [
+        dataclasses.replace(r, steady_amplitude=10.0, floquet_stable=False)
+        if r.case.number == 3
+        else r
+        for r in simple
+    ]
+    defs: dict[str, paper.TransientDefinition] = {
+        res: paper.paper_definition(res) for res in paper.RESONANCES
+    }
+    text = " ".join(report._findings(moved, principal, defs, None))
+    assert "10000 mm" not in text
+    assert "case 3 has none (Floquet-unstable" in text

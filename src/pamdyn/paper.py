@@ -61,11 +61,13 @@ __all__ = [
     "NOMINAL_OMEGA",
     "PRINCIPAL_DEFINITION",
     "RESONANCES",
+    "SEARCH_CHOICES",
     "SIMPLE_DEFINITION",
     "CaseResult",
     "DefinitionScore",
     "Erratum",
     "FigureSpec",
+    "FitEvidence",
     "PaperCase",
     "PaperData",
     "Table1",
@@ -75,10 +77,13 @@ __all__ = [
     "case_pressure",
     "case_system",
     "definition_grid",
+    "fit_evidence",
     "load_paper",
     "paper_definition",
     "reproduce_table2",
     "search_definitions",
+    "search_size",
+    "swing_turnaround",
     "transient_measures",
     "verdicts",
 ]
@@ -105,6 +110,14 @@ MEASURES: dict[str, str] = {
     "max-deviation": "max |x - eps f1| over [0, T]",
 }
 MEASURE_KEYS: tuple[Measure, ...] = typing.get_args(Measure)
+#: Short column labels of the measures: ``{T}`` stands for the window end in tau.
+_MEASURE_LABELS: dict[str, str] = {
+    "half-range": "(max - min)/2, first {T} tau",
+    "half-range-last-period": "(max - min)/2, last period before {T} tau",
+    "max-minus-mean": "max - mean, first {T} tau",
+    "mean-minus-min": "mean - min, first {T} tau",
+    "max-deviation": "max |x - eps f1|, first {T} tau",
+}
 
 # The allowed values of each reading, in the order of their Literal types.
 _INITIALS: tuple[Initial, ...] = typing.get_args(Initial)
@@ -503,6 +516,17 @@ class TransientDefinition:
         """The choices that need their own integration (all but window and measure)."""
         return (self.initial, self.damping, self.f2_sign, self.forcing, self.sigma)
 
+    @property
+    def amplitude_label(self) -> str:
+        """The amplitude this reading measures, short enough for a column header.
+
+        Examples
+        --------
+        >>> SIMPLE_DEFINITION.amplitude_label
+        'mean - min, first 9 tau'
+        """
+        return _MEASURE_LABELS[self.measure].format(T=f"{self.window_end:g}")
+
     def describe(self) -> str:
         """Return the definition in words."""
         start = (
@@ -728,6 +752,44 @@ def definition_grid(
     )
 
 
+#: The choices that ``scripts/investigate_table2.py`` searches (all readings of
+#: `definition_grid` with these detunings and window ends), by keyword of `definition_grid`.
+SEARCH_CHOICES: dict[str, tuple[Any, ...]] = {
+    "initials": _INITIALS,
+    "dampings": _DAMPINGS,
+    "f2_signs": _F2_SIGNS,
+    "forcings": _FORCINGS,
+    "sigmas": (-1.0, -0.5, 0.0, 0.5, 1.0),
+    "window_ends": tuple(float(T) for T in np.arange(2.0, 60.01, 0.25)),
+    "measures": MEASURE_KEYS,
+}
+
+
+def search_size(choices: dict[str, tuple[Any, ...]] | None = None) -> int:
+    """Return how many readings `definition_grid` makes of `choices` (default `SEARCH_CHOICES`).
+
+    Parameters
+    ----------
+    choices : dict, optional
+        Keyword arguments of `definition_grid`; missing keys take its defaults.
+
+    Returns
+    -------
+    int
+        The number of readings, counted without building them.
+
+    Examples
+    --------
+    >>> search_size({"sigmas": (0.0,), "window_ends": (9.0,)}) == 2 * 2 * 2 * 2 * 5
+    True
+    """
+    import inspect
+
+    full = {k: v.default for k, v in inspect.signature(definition_grid).parameters.items()}
+    full.update(SEARCH_CHOICES if choices is None else choices)
+    return math.prod(len(v) for v in full.values())
+
+
 def search_definitions(
     resonance: Resonance,
     definitions: tuple[TransientDefinition, ...],
@@ -809,6 +871,153 @@ def _stack(oscs: list[NondimensionalOscillator]) -> NondimensionalOscillator:
         return NondimensionalOscillator(
             **{n: np.array([float(getattr(o, n)) for o in oscs]) for n in names}
         )
+
+
+# ============================================================ how much was fitted
+@dataclass(frozen=True, slots=True, kw_only=True)
+class FitEvidence:
+    r"""How much of the Table 2 match of one resonance is a fit, and what it costs to undo.
+
+    The stated reading (`paper_definition`) was chosen from the `SEARCH_CHOICES`
+    readings of ``scripts/investigate_table2.py`` as the one that best matches the
+    printed amplitudes of `DefinitionScore.fit_cases`; the match is therefore
+    evidence about how the paper measured, not an independent validation.
+
+    Attributes
+    ----------
+    resonance : str
+        "simple" or "principal".
+    stated : DefinitionScore
+        The stated reading.
+    printed_best : DefinitionScore
+        The best reading of Eq. (7) as printed (damping 2εμẋ, Eq. 7 forcing) over
+        detuning, window end and measure, from the stated initial state and f2 sign.
+    printed_same_window : DefinitionScore
+        Eq. (7) as printed under the stated initial state, detuning, window and measure:
+        the cost of the stated departures in damping and forcing alone.
+    searched : int
+        Readings of the full search (`SEARCH_CHOICES`) the stated one was chosen from.
+    searched_here : int
+        Readings scored to find `printed_best`.
+    choices : tuple of str
+        The choices of the stated reading, in words; those that depart from Eq. (7)
+        as printed say so.
+    """
+
+    resonance: str
+    stated: DefinitionScore
+    printed_best: DefinitionScore
+    printed_same_window: DefinitionScore
+    searched: int
+    searched_here: int
+    choices: tuple[str, ...]
+
+
+def _choices_in_words(d: TransientDefinition) -> tuple[str, ...]:
+    """Return the fitted choices of `d` in words (departures from Eq. 7 marked)."""
+    return (
+        f"damping {d.damping}*x'"
+        + (" (Eq. 7 prints 2*eps*mu*x')" if d.damping != "2*eps*mu" else " (as printed)"),
+        "forcing: "
+        + (
+            "Eq. (7) as printed"
+            if d.forcing == "eq7"
+            else "no parametric action on the offset eps*f1 (departs from Eq. 7)"
+        ),
+        f"window end T = {d.window_end:g} tau",
+        f"amplitude = {MEASURES[d.measure].replace('T', f'T = {d.window_end:g} tau')}",
+        f"detuning sigma = {d.sigma:g}",
+        "start at rest at eps*f1" if d.initial == "equilibrium" else "start at rest at x = 0",
+    )
+
+
+def fit_evidence(resonance: Resonance, *, samples_per_period: int = 128) -> FitEvidence:
+    """Return how much of the Table 2 match at one resonance was fitted (see `FitEvidence`).
+
+    Scores the stated reading, and searches the readings of Eq. (7) as printed
+    (damping 2εμẋ, Eq. 7 forcing) over the detunings, window ends and measures
+    of `SEARCH_CHOICES` (a few seconds).
+
+    Parameters
+    ----------
+    resonance : {"simple", "principal"}
+        Which columns of Table 2.
+    samples_per_period : int, optional
+        Output samples per excitation period of the search of Eq. (7) as printed.
+
+    Returns
+    -------
+    FitEvidence
+        The stated reading's score, the best one of Eq. (7) as printed, and counts.
+    """
+    stated = paper_definition(resonance)
+    same = dataclasses.replace(stated, damping="2*eps*mu", forcing="eq7")
+    choices: dict[str, tuple[Any, ...]] = {
+        **SEARCH_CHOICES,
+        "initials": (stated.initial,),
+        "dampings": ("2*eps*mu",),
+        "f2_signs": (stated.f2_sign,),
+        "forcings": ("eq7",),
+    }
+    grid = definition_grid(**choices)
+    scores = search_definitions(resonance, (*grid, same), samples_per_period=samples_per_period)
+    same_score = next(s for s in scores if s.definition == same)
+    return FitEvidence(
+        resonance=resonance,
+        stated=search_definitions(resonance, (stated,))[0],
+        printed_best=scores[0],
+        printed_same_window=same_score,
+        searched=search_size(),
+        searched_here=len(grid),
+        choices=_choices_in_words(stated),
+    )
+
+
+def swing_turnaround(
+    osc: NondimensionalOscillator, *, periods: int = 4000, samples_per_period: int = 16
+) -> _FloatArray:
+    """Return when the swing from the static position stops shrinking, in s, per case.
+
+    From rest at the mean position, the free motion of a Floquet-unstable case first
+    decays (its decaying Floquet component dominates) and only later grows. This is
+    the time of the smallest swing (max - min over one excitation period) of Eq. (7)
+    integrated over `periods` periods (monodromy propagation, exact for this linear
+    equation); NaN where the swing is still shrinking at the end.
+
+    Parameters
+    ----------
+    osc : NondimensionalOscillator
+        Scalar or array-valued (one excitation frequency).
+    periods : int, optional
+        Excitation periods integrated.
+    samples_per_period : int, optional
+        Output samples per period.
+
+    Returns
+    -------
+    ndarray
+        Time in s of the smallest per-period swing, shape of `osc` (NaN: not reached).
+    """
+    from pamdyn.simulate import simulate
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ModelValidityWarning)
+        r = simulate(
+            osc,
+            periods=periods,
+            samples_per_period=samples_per_period,
+            initial="equilibrium",
+            method="monodromy",
+        )
+    x = np.asarray(r.x, dtype=np.float64)
+    t = np.broadcast_to(np.asarray(r.t, dtype=np.float64), x.shape)
+    n = periods * samples_per_period
+    per = x[..., :n].reshape(*x.shape[:-1], periods, samples_per_period)
+    swing = per.max(-1) - per.min(-1)
+    i = np.argmin(swing, axis=-1)
+    t_start = t[..., :n].reshape(per.shape)[..., 0]
+    when = np.take_along_axis(t_start, i[..., None], axis=-1)[..., 0]
+    return np.asarray(np.where(i < periods - 1, when, np.nan), dtype=np.float64)
 
 
 # ================================================================ the full study

@@ -23,7 +23,14 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, TypeAlias
 
 if TYPE_CHECKING:  # pragma: no cover
-    from pamdyn.paper import CaseResult, DefinitionScore, Erratum, Table1, TransientDefinition
+    from pamdyn.paper import (
+        CaseResult,
+        DefinitionScore,
+        Erratum,
+        FitEvidence,
+        Table1,
+        TransientDefinition,
+    )
 
 __all__ = [
     "Bullets",
@@ -31,6 +38,7 @@ __all__ = [
     "Image",
     "Paragraph",
     "Table",
+    "fit_notes",
     "render_html",
     "render_markdown",
     "reproduction_blocks",
@@ -267,22 +275,58 @@ def table2_columns(results: Sequence[CaseResult]) -> dict[str, list[object]]:
     return cols
 
 
-def table2_table(results: Sequence[CaseResult]) -> Table:
-    """Return the side-by-side Table 2 of one resonance as a report `Table` (mm, %)."""
+def _steady_amp(r: CaseResult, short: bool = False) -> str:
+    """Return the steady amplitude in mm, marked where the steady state is unstable."""
+    text = _mm(r.steady_amplitude, 1 if (r.steady_amplitude or 0) > 0.01 else 3)
+    if r.steady_amplitude is None or r.floquet_stable is not False:
+        return text
+    return text + (" (u)" if short else " (unstable: not reached)")
+
+
+def _amp_label(results: Sequence[CaseResult], definition: TransientDefinition | None) -> str:
+    """Return the amplitude definition of the Table 2 reading of `results`."""
+    if definition is None:
+        if not results:
+            return "Table 2 reading"
+        from pamdyn.paper import paper_definition
+
+        definition = paper_definition(results[0].resonance)  # type: ignore[arg-type]
+    return definition.amplitude_label
+
+
+def table2_table(
+    results: Sequence[CaseResult], definition: TransientDefinition | None = None
+) -> Table:
+    """Return the side-by-side Table 2 of one resonance as a report `Table` (mm, %).
+
+    Parameters
+    ----------
+    results : sequence of CaseResult
+        The rows of one resonance.
+    definition : TransientDefinition, optional
+        The reading of the numerical and MMS columns, named in their headers;
+        default `pamdyn.paper.paper_definition` of the rows' resonance.
+
+    Returns
+    -------
+    Table
+        One row per case.
+    """
+    label = _amp_label(results, definition)
     header = (
         "case",
         "paper mean [mm]",
         "ours [mm]",
         "diff [%]",
         "paper amp. [mm]",
-        "numerical [mm]",
+        f"numerical amp. ({label}) [mm]",
         "diff [%]",
         "MMS paper [mm]",
         "diff [%]",
         "MMS corrected [mm]",
         "diff [%]",
         "steady mean [mm]",
-        "steady amp. [mm]",
+        "steady amp. ((max - min)/2) [mm]",
         "Floquet",
         "verdict",
     )
@@ -308,7 +352,7 @@ def table2_table(results: Sequence[CaseResult]) -> Table:
                 _mm(r.mms_offset_amplitude, 3),
                 _rel(r.mms_offset_amplitude, r.reported_amplitude),
                 _mm(r.steady_mean),
-                _mm(r.steady_amplitude, 1 if (r.steady_amplitude or 0) > 0.01 else 3),
+                _steady_amp(r),
                 floq,
                 "; ".join(r.verdicts),
             )
@@ -329,8 +373,67 @@ def _short_verdict(verdict: str) -> str:
     return verdict
 
 
-def terminal_table(results: Sequence[CaseResult]) -> str:
-    """Return a plain-text Table 2 side by side for the terminal (mm and %)."""
+def _pcts(score: DefinitionScore) -> str:
+    return ", ".join(
+        f"case {n} {e * 100:+.1f} %"
+        for n, e in zip(score.cases, score.relative_errors, strict=True)
+    )
+
+
+def fit_notes(evidence: dict[str, FitEvidence]) -> tuple[str, ...]:
+    """Return, per resonance, one paragraph saying how much of the amplitude match is a fit.
+
+    Parameters
+    ----------
+    evidence : dict
+        Resonance -> `pamdyn.paper.fit_evidence` of it.
+
+    Returns
+    -------
+    tuple of str
+        One paragraph per resonance: readings searched, the fitted choices, the
+        stated reading's error, and the best reading of Eq. (7) as printed.
+    """
+    out = []
+    for res, ev in evidence.items():
+        st, pb, pw = ev.stated, ev.printed_best, ev.printed_same_window
+        d = pb.definition
+        out.append(
+            f"{res} resonance, amplitude diff columns are a FIT, not an independent "
+            f"validation: the reading ({'; '.join(ev.choices)}) was chosen for this half "
+            f"of Table 2 alone, from {ev.searched:,} readings "
+            "(scripts/investigate_table2.py), as the best match to the "
+            f"{len(st.fit_cases)} printed amplitudes of cases "
+            f"{', '.join(map(str, st.fit_cases))}; the window end T = "
+            f"{st.definition.window_end:g} tau and the amplitude definition were fitted "
+            "too. The match is evidence about how the paper measured. "
+            f"Stated reading: rms log error {st.score:.3f} ({_pcts(st)}). "
+            f"Eq. (7) as printed (damping 2*eps*mu*x', Eq. 7 forcing) under the same "
+            f"window and measure: {pw.score:.3f} ({_pcts(pw)}); best of {ev.searched_here:,} "
+            f"readings of Eq. (7) as printed (sigma = {d.sigma:g}, amplitude = "
+            f"{d.amplitude_label}): {pb.score:.3f} ({_pcts(pb)})."
+        )
+    return tuple(out)
+
+
+def terminal_table(
+    results: Sequence[CaseResult], *, evidence: dict[str, FitEvidence] | None = None
+) -> str:
+    """Return a plain-text Table 2 side by side for the terminal (mm and %).
+
+    Parameters
+    ----------
+    results : sequence of CaseResult
+        From `pamdyn.paper.reproduce_table2`, any resonances.
+    evidence : dict, optional
+        Resonance -> `pamdyn.paper.fit_evidence`; if given, the footnote says how
+        much of the amplitude match is a fit (`fit_notes`).
+
+    Returns
+    -------
+    str
+        The table and its footnotes.
+    """
     lines: list[str] = []
     by_res: dict[str, list[CaseResult]] = {}
     for r in results:
@@ -339,9 +442,13 @@ def terminal_table(results: Sequence[CaseResult]) -> str:
         omega = "Omega = 1" if res == "simple" else "Omega = 2"
         lines.append(f"Table 2, {res} resonance ({omega}); lengths in mm, differences in %")
         lines.append(
+            f"numer./MMS amp. = {_amp_label(rows, None)} (Table 2's reading); "
+            "steady amp. = (max - min)/2"
+        )
+        lines.append(
             f"{'case':>4} | {'mean: paper':>11} {'ours':>7} {'diff':>6} | "
             f"{'amp: paper':>10} {'numer.':>7} {'diff':>6} {'MMS-pap':>8} {'MMS-cor':>8} | "
-            f"{'steady amp':>10} | verdict"
+            f"{'steady amp':>11} | verdict"
         )
         for r in rows:
             lines.append(
@@ -350,7 +457,7 @@ def terminal_table(results: Sequence[CaseResult]) -> str:
                 f"{_mm(r.reported_amplitude):>10} {_mm(r.transient_amplitude, 3):>7} "
                 f"{_rel(r.transient_amplitude, r.reported_amplitude):>6} "
                 f"{_mm(r.mms_paper_amplitude, 3):>8} {_mm(r.mms_offset_amplitude, 3):>8} | "
-                f"{_mm(r.steady_amplitude, 1 if (r.steady_amplitude or 0) > 0.01 else 3):>10} | "
+                f"{_steady_amp(r, short=True):>11} | "
                 f"{'; '.join(_short_verdict(v) for v in r.verdicts)}"
             )
         lines.append("")
@@ -358,8 +465,11 @@ def terminal_table(results: Sequence[CaseResult]) -> str:
         "ours/numer.: Eq. (7) integrated under pamdyn's reading of how Table 2 was measured "
         "(see report); MMS-pap/MMS-cor: multiple scales with the paper's and the corrected "
         "forcing, same reading; steady amp: exact periodic steady state of Eq. (7) as printed "
-        "(the motion settles on it only where the verdict is not 'unstable')."
+        "(the motion settles on it only where the verdict is not 'unstable'; (u): the steady "
+        "state exists but is unstable, so no motion reaches it)."
     )
+    if evidence:
+        lines += ["", *fit_notes(evidence)]
     return "\n".join(lines)
 
 
@@ -380,6 +490,174 @@ def _definition_items(defn: TransientDefinition) -> tuple[str, ...]:
     )
 
 
+def _pct_range(values: Sequence[float]) -> str:
+    lo, hi = min(values) * 100, max(values) * 100
+    return f"{lo:+.0f} %" if round(lo) == round(hi) else f"{lo:+.0f} to {hi:+.0f} %"
+
+
+def _worst(values: Sequence[float]) -> float:
+    return max(abs(v) for v in values) * 100
+
+
+def _findings(
+    simple: Sequence[CaseResult],
+    principal: Sequence[CaseResult],
+    definitions: dict[str, TransientDefinition],
+    evidence: dict[str, FitEvidence] | None,
+) -> tuple[str, ...]:
+    """Return the 'findings in brief', every number computed from the results given."""
+    import math
+
+    from pamdyn.paper import case_oscillator
+
+    fit: tuple[int, ...] = (1, 2, 4, 5)
+    if evidence:
+        fit = next(iter(evidence.values())).stated.fit_cases
+    names = ", ".join(map(str, fit[:-1])) + f" and {fit[-1]}" if len(fit) > 1 else str(fit)
+    out: list[str] = []
+
+    def rel(ours: float | None, theirs: float) -> float | None:
+        return None if ours is None or theirs == 0 else ours / theirs - 1.0
+
+    def fitted(rows: Sequence[CaseResult], attr: str) -> list[float]:
+        vals = [rel(getattr(r, attr), r.reported_amplitude) for r in rows if r.case.number in fit]
+        return [v for v in vals if v is not None]
+
+    means = [
+        abs(r.static_mean / r.reported_mean - 1.0)
+        for r in (*simple, *principal)
+        if r.case.number in fit
+    ]
+    if means:
+        out.append(
+            f"Means: the mean position eps*f1 with m = 6 kg reproduces every printed mean of "
+            f"cases {names} within {max(means) * 100:.1f} % at both resonances (not fitted)."
+        )
+    for res, rows in (("simple", simple), ("principal", principal)):
+        if not rows:
+            continue
+        d = definitions[res]
+        osc = case_oscillator(rows[0].case, res)  # type: ignore[arg-type]
+        cycles = d.window_end / (2 * math.pi / float(osc.Omega))
+        seconds = d.window_end / float(osc.omega0)
+        printed = ", ".join(
+            f"{r.reported_amplitude * 1e3:.2f}" for r in rows if r.case.number in fit
+        )
+        num = fitted(rows, "transient_amplitude")
+        text = (
+            f"{res.capitalize()}-resonance amplitudes ({printed} mm): the stated reading "
+            f"({d.amplitude_label}, i.e. {cycles:.1f} excitation periods or {seconds:.2f} s; "
+            f"damping {d.damping}*x'; "
+            + ("Eq. (7) forcing" if d.forcing == "eq7" else "no parametric action on eps*f1")
+            + f") reproduces them within {_worst(num):.1f} %, but it was fitted to them"
+        )
+        if evidence and res in evidence:
+            ev = evidence[res]
+            pb = ev.printed_best
+            errs = [
+                float(e) for n, e in zip(pb.cases, pb.relative_errors, strict=True) if n in fit
+            ]
+            text += (
+                f" (chosen from {ev.searched:,} readings). The best reading of Eq. (7) as "
+                f"printed misses them by up to {_worst(errs):.0f} % (rms log error "
+                f"{pb.score:.3f} against {ev.stated.score:.3f})"
+            )
+        out.append(text + ".")
+        if res == "simple":
+            steady = [
+                r.steady_amplitude
+                for r in rows
+                if r.steady_amplitude is not None and r.floquet_stable is not False
+            ]
+            none = [str(r.case.number) for r in rows if r.floquet_stable is False]
+            oscs = [case_oscillator(r.case, "simple") for r in rows]
+            ratios = [float(o.eps * o.mu) for o in oscs]
+            if steady:
+                out.append(
+                    "These are not steady amplitudes: Eq. (7) as printed (damping ratios "
+                    f"eps*mu = {min(ratios):g}-{max(ratios):g}) has exact steady amplitudes "
+                    f"of {min(steady) * 1e3:.0f}-{max(steady) * 1e3:.0f} mm at exact resonance"
+                    + (
+                        f"; case {', '.join(none)} has none (Floquet-unstable: the motion "
+                        "grows without bound)."
+                        if none
+                        else "."
+                    )
+                )
+            mp = fitted(rows, "mms_paper_amplitude")
+            agree = [
+                abs(r.transient_amplitude / r.mms_offset_amplitude - 1.0)
+                for r in rows
+                if r.case.number in fit and r.mms_offset_amplitude
+            ]
+            if mp and agree:
+                out.append(
+                    "The simple-resonance columns do not come from the paper's multiple "
+                    f"scales: its variant (column 'MMS paper') is {_pct_range(mp)} off them, "
+                    "while direct integration and the corrected multiple scales agree with "
+                    f"each other within {max(agree) * 100:.1f} %."
+                )
+        else:
+            by = {r.case.number: r for r in rows}
+            if 1 in by and 4 in by:
+                raise_ = []
+                for n in (4, 1):
+                    o = case_oscillator(by[n].case, res)  # type: ignore[arg-type]
+                    f2, p1, off = float(o.f2), float(o.p1), float(o.static_offset)
+                    raise_.append(abs(f2 - p1 * off) / abs(f2) - 1.0)
+                out.append(
+                    "Eq. (7) also contains the parametric action on the offset "
+                    "(eps*p1*eps*f1 sin(Omega tau)), which the paper's forcing drops: it raises "
+                    f"the Omega-forcing of case 4 by {raise_[0] * 100:.0f} % but that of case 1 "
+                    f"by only {raise_[1] * 100:.0f} %."
+                )
+            mp = fitted(rows, "mms_paper_amplitude")
+            if mp:
+                out.append(
+                    "The paper's own multiple-scales variant (column 'MMS paper') matches "
+                    f"the principal-resonance amplitudes within {_worst(mp):.1f} %, so these "
+                    "columns most likely come from its Eq. (14), not from a numerical "
+                    "solution of Eq. (7)."
+                )
+            unstable = [r for r in rows if r.floquet_stable is False]
+            if unstable:
+                rates = ", ".join(
+                    f"{r.case.number} ({r.floquet_growth_rate:+.3f} 1/s)"
+                    for r in unstable
+                    if r.floquet_growth_rate is not None
+                )
+                out.append(
+                    "At Omega = 2 the trivial state is Floquet-unstable for cases "
+                    f"{rates}: these motions grow without bound, so Table 2's "
+                    "principal-resonance amplitudes describe only an early transient (Fig. 4 "
+                    "notes when the growth becomes visible)."
+                )
+    for r3 in (r for r in simple if r.case.pressure_goes_negative):
+        p3 = next((r for r in principal if r.case.number == r3.case.number), None)
+        unst = [r.resonance for r in (r3, p3) if r is not None and r.floquet_stable is False]
+        misses = [
+            v
+            for v in (
+                rel(r3.transient_amplitude, r3.reported_amplitude),
+                None if p3 is None else rel(p3.transient_amplitude, p3.reported_amplitude),
+            )
+            if v is not None
+        ]
+        out.append(
+            f"Case {r3.case.number} (P0 = {r3.case.P0 / 1e3:g} kPa > Pm = "
+            f"{r3.case.Pm / 1e3:g} kPa) drives the gauge pressure down to "
+            f"{(r3.case.Pm - r3.case.P0) / 1e3:g} kPa, outside the model"
+            + (f", and is unstable at {' and '.join(unst)} resonance" if unst else "")
+            + f". The stated readings miss its amplitudes by {_pct_range(misses)}, and its "
+            f"simple-resonance mean ({r3.reported_mean * 1e3:.2f} mm) lies "
+            f"{(1 - r3.reported_mean / r3.static_mean) * 100:.0f} % below eps*f1 = "
+            f"{r3.static_mean * 1e3:.2f} mm: the mean of a growing motion over a short window "
+            "depends on the window, so these numbers cannot be reproduced under any one "
+            "reasonable reading."
+        )
+    return tuple(out)
+
+
 def reproduction_blocks(
     *,
     simple: Sequence[CaseResult],
@@ -393,6 +671,7 @@ def reproduction_blocks(
     files: Sequence[str],
     elapsed_s: float | None,
     table1: Table1 | None = None,
+    evidence: dict[str, FitEvidence] | None = None,
 ) -> list[Block]:
     """Return the blocks of the reproduction report (see `pamdyn.reproduce`).
 
@@ -418,6 +697,9 @@ def reproduction_blocks(
         Wall time of the run in s (None: not known yet).
     table1 : Table1, optional
         Table 1 of the paper, printed as used.
+    evidence : dict, optional
+        Resonance -> `pamdyn.paper.fit_evidence`: how much of the match was fitted
+        (printed under each table and used in the findings).
 
     Returns
     -------
@@ -438,48 +720,14 @@ def reproduction_blocks(
             )
         ),
         Heading(text="Findings in brief"),
-        Bullets(
-            items=(
-                "Means: the mean position eps*f1 with m = 6 kg reproduces every printed mean "
-                "of cases 1, 2, 4 and 5 within 1 % at both resonances.",
-                "Simple-resonance amplitudes (3.70, 3.35, 7.45, 2.83 mm) are not steady "
-                "amplitudes: Eq. (7) as printed (damping 2*eps*mu, a damping ratio eps*mu of "
-                "0.002, 0.01 in case 5) has steady amplitudes of 48-489 mm at exact "
-                "resonance. They are reproduced "
-                "(within 5 %) by the first 9 tau (1.4 excitation cycles, about 0.23 s) of the "
-                "response from the static position with damping 2*mu*x' instead of "
-                "2*eps*mu*x'. The detuning is not determined by the table (sigma = +-1 fit "
-                "as well); pamdyn states sigma = 0. Even under that damping the steady "
-                "amplitudes would be 24, 22, 49 and 4.8 mm for cases 1, 2, 4, 5, all above the "
-                "printed ones: the table holds the start of the motion, not its end.",
-                "Principal-resonance amplitudes (0.58, 0.56, 1.01, 0.58 mm) are reproduced "
-                "within 1 % by the paper's own multiple-scales forcing (the parametric "
-                "terms acting on the motion about the static position only) over the first "
-                "22 tau (7 excitation periods). The best reading of Eq. (7) itself misses case "
-                "4 by 13 % and case 2 by 7 %: the parametric action on the offset "
-                "(eps*p1*eps*f1), which the paper's forcing drops, raises the forcing of "
-                "case 4 by 55 % but that of case 1 by only 32 %. The paper's own "
-                "multiple-scales variant reproduces these four amplitudes within 1.1 % "
-                "(column 'MMS paper'), so these columns come from its Eq. (14), not from a "
-                "numerical solution of Eq. (7).",
-                "At Omega = 2 the trivial state of cases 1-4 is unstable (Floquet): these "
-                "motions grow without bound, so Table 2's principal-resonance amplitudes "
-                "describe only an early transient. From the static position the free motion "
-                "starts almost exactly on the decaying Floquet direction, which is why the "
-                "growth shows only after hundreds of periods.",
-                "Case 3 (P0 = 70 kPa > Pm = 30 kPa) drives the gauge pressure down to "
-                "-40 kPa, outside the model, and is unstable at both resonances. Its "
-                "amplitudes (35.22 and 6.14 mm) are missed by 7-10 % under the definitions "
-                "that fit the other cases, and its simple-resonance mean (11.13 mm, 18 % "
-                "below eps*f1 = 13.57 mm) by far more: the mean of a growing motion over a "
-                "short window depends on the window, so these numbers cannot be "
-                "reproduced under any one reasonable definition.",
-                "The simple-resonance columns do not come from the paper's multiple scales: "
-                "its variant (column 'MMS paper') is 19-34 % below them, while direct "
-                "integration and the corrected multiple scales agree with each other "
-                "within 2 %.",
+        Paragraph(
+            text=(
+                "Every number in this list is computed by this run. The amplitude "
+                "readings were fitted to the printed numbers (see the note under each "
+                "table); the means were not."
             )
         ),
+        Bullets(items=_findings(simple, principal, definitions, evidence)),
     ]
     if table1 is not None:
         blocks += [
@@ -498,7 +746,7 @@ def reproduction_blocks(
         score = scores.get(res)
         blocks += [
             Heading(text=f"Table 2, {res} resonance (Omega = {omega}, sigma = 0)"),
-            table2_table(rows),
+            table2_table(rows, defn),
             Paragraph(
                 text=(
                     "'ours' and 'numerical' are direct integration of Eq. (7) under the "
@@ -507,6 +755,11 @@ def reproduction_blocks(
                     "2*eps*mu), which exists for every case but attracts the motion only "
                     "where Floquet says stable."
                 )
+            ),
+            *(
+                [Paragraph(text=note) for note in fit_notes({res: evidence[res]})]
+                if evidence and res in evidence
+                else []
             ),
             Heading(text=f"Definition that reproduces the {res}-resonance columns", level=3),
             Bullets(items=_definition_items(defn)),
@@ -541,14 +794,26 @@ def reproduction_blocks(
                 "Time response and phase portrait of cases 1 and 2, numerical (Eq. 7 as "
                 "printed, damping 2*eps*mu, from the static position) against the "
                 "multiple-scales reconstructions, titled after the paper's figures. The grey "
-                "band is the stretch over which Table 2 was measured (9 tau at Omega = 1, "
-                "22 tau at Omega = 2); at Omega = 1 the Table 2 reading uses damping 2*mu*x' "
-                "instead, so within the band the curves here grow a little faster than the "
-                "motion that reproduces the table."
+                "band is the stretch over which Table 2 was measured "
+                f"({definitions['simple'].window_end:g} tau at Omega = 1, "
+                f"{definitions['principal'].window_end:g} tau at Omega = 2); at Omega = 1 "
+                f"the Table 2 reading uses damping {definitions['simple'].damping}*x' "
+                "instead, so within the band the curves here differ from the motion that "
+                "reproduces the table. The numerical curve is drawn solid and thick, the "
+                "MMS curves dashed and thin on top of it."
             )
         ),
         *figures,
-        Heading(text="Errata (summary)"),
+        Heading(text="Errata (selection)"),
+        Paragraph(
+            text=(
+                "The entries that matter for this reproduction, with their numbers in the "
+                "full errata list (docs/errata.md in the pamdyn repository: E1-E9 the model, "
+                "M1-M12 the multiple scales, F1-F3 the instability regions, T1-T7 Table 2). "
+                "Entries not listed here (typesetting, and most of M and F) do not change "
+                "any number of this report."
+            )
+        ),
         Table(
             header=("id", "where", "what"),
             rows=tuple((e.id, e.where, e.summary) for e in errata),

@@ -42,7 +42,9 @@ DEFAULT_OUT_DIR = Path("pamdyn-output")
 FIGURE_PERIODS = {"simple": 40, "principal": 80}
 #: Grid of the stability map: frequencies (Hz) × P0 (Pa).
 MAP_FREQUENCIES_HZ = np.linspace(0.5, 14.0, 271)
-MAP_P0_PA = np.linspace(0.0, 70e3, 141)
+MAP_P0_PA = np.linspace(0.0, 76e3, 153)  # a little above case 3 (70 kPa), for its marker
+#: Resolution of the PNG figures (dots per inch), kept low so the HTML report stays small.
+FIGURE_DPI = 90
 #: Length of the long direct integration of each case, in excitation periods.
 LONG_RUN_PERIODS = paper.LONG_RUN_PERIODS
 #: Window ends (tau) of the small definition search shown in the report.
@@ -101,10 +103,31 @@ def _swing_note(x_m: Any, lmax_m: float) -> str:
     )
 
 
+def _growth_note(rate_per_s: float | None, turnaround_s: float) -> str:
+    """Return the panel note of a Floquet-unstable case (growth rate 1/s, turnaround s)."""
+    if rate_per_s is None or rate_per_s <= 0:
+        return ""
+    when = (
+        f"the swing shrinks until t = {turnaround_s:.0f} s, then grows"
+        if np.isfinite(turnaround_s)
+        else "the growth is not yet visible after the periods integrated"
+    )
+    return (
+        f"trivial state Floquet-unstable (growth rate {rate_per_s:+.3f} 1/s): "
+        f"from the static position {when} without bound"
+    )
+
+
 def _figure_panels(
-    resonance: paper.Resonance, cases: tuple[int, ...]
+    resonance: paper.Resonance,
+    cases: tuple[int, ...],
+    results: tuple[paper.CaseResult, ...] = (),
 ) -> tuple[list[Any], list[str]]:
-    """Return the FigurePanel rows of Fig. 3 or 4 and the analyses that were missing."""
+    """Return the FigurePanel rows of Fig. 3 or 4 and the analyses that were missing.
+
+    `results` (the Table 2 rows) supply the Floquet growth rate of each case; a panel of
+    an unstable case says when its growth becomes visible.
+    """
     from pamdyn.plotting.paper import FigurePanel
     from pamdyn.simulate import simulate
 
@@ -116,6 +139,11 @@ def _figure_panels(
     both = simulate(
         batch, periods=FIGURE_PERIODS[resonance], samples_per_period=32, rtol=1e-9, atol=1e-10
     )
+    rates = {r.case.number: r.floquet_growth_rate for r in results if r.resonance == resonance}
+    unstable = [i for i, c in enumerate(chosen) if (rates.get(c.number) or 0.0) > 0]
+    turnaround = np.full(len(chosen), np.nan)
+    if unstable:
+        turnaround = np.broadcast_to(paper.swing_turnaround(batch), (len(chosen),))
     for i, case in enumerate(chosen):
         osc = paper.case_oscillator(case, resonance)
         t_row = both.t[i] if np.ndim(both.t) > 1 else both.t
@@ -138,7 +166,10 @@ def _figure_panels(
             note = f"MMS not available: {type(exc).__name__}"
             missing.append(f"Figs. 3-4 MMS curves: {type(exc).__name__}: {exc}")
         swing = _swing_note(num.x, data.table1.si("lmax"))
-        note = "; ".join(n for n in (note, swing) if n)
+        growth = (
+            _growth_note(rates.get(case.number), float(turnaround[i])) if i in unstable else ""
+        )
+        note = "; ".join(n for n in (note, swing, growth) if n)
         label = (
             f"k = {case.stiffness / 1e3:g} kN/m, P0 = {case.P0 / 1e3:g} kPa, "
             f"Pm = {case.Pm / 1e3:g} kPa (case {case.number})"
@@ -183,6 +214,7 @@ def _stability_map(results: tuple[paper.CaseResult, ...]) -> tuple[Any, str | No
         )
         for r in results
     ]
+    _mark_negative_pressure(ax, paper.load_paper().case(1).Pm / 1e3)
     plot_case_markers(points, ax=ax)
     ax.set_title(
         "Stability of the trivial state, Table 1 system (k = 12 N/mm, Pm = 30 kPa, mu = 0.02)",
@@ -192,15 +224,56 @@ def _stability_map(results: tuple[paper.CaseResult, ...]) -> tuple[Any, str | No
     return fig, None
 
 
-def _save(fig: Any, out: Path, stem: str, files: list[Path]) -> tuple[bytes, str]:
-    """Write PNG and SVG of `fig`; return the PNG bytes for embedding."""
+def _mark_negative_pressure(ax: Any, pm_kpa: float) -> None:
+    """Hatch the region P0 > Pm of a frequency × P0 (kPa) map and label it."""
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    top = max(y1, pm_kpa)
+    ax.axhspan(pm_kpa, top, facecolor="none", edgecolor="0.25", hatch="//", lw=0.0, zorder=3)
+    ax.axhline(pm_kpa, color="0.25", lw=0.8, ls="--", zorder=3)
+    ax.text(
+        x0 + 0.01 * (x1 - x0),
+        pm_kpa + 0.01 * (top - y0),
+        "P0 > Pm: pressure goes negative (model extrapolated)",
+        fontsize="x-small",
+        va="bottom",
+        ha="left",
+        zorder=4,
+        bbox={"boxstyle": "round,pad=0.2", "fc": "white", "alpha": 0.85, "lw": 0},
+    )
+    ax.set_ylim(y0, top)
+
+
+def _palette_png(png: bytes, colors: int = 96) -> bytes:
+    """Return `png` as a palette PNG of `colors` colours (smaller), or unchanged without PIL."""
+    try:
+        from PIL import Image as PILImage
+    except ImportError:  # pragma: no cover - Pillow comes with matplotlib
+        return png
+    im = PILImage.open(io.BytesIO(png)).convert("RGB")
+    buf = io.BytesIO()
+    im.quantize(colors=colors, method=PILImage.Quantize.MEDIANCUT).save(
+        buf, format="PNG", optimize=True
+    )
+    small = buf.getvalue()
+    return small if len(small) < len(png) else png
+
+
+def _save(
+    fig: Any, out: Path, stem: str, files: list[Path], *, palette: bool = False
+) -> tuple[bytes, str]:
+    """Write PNG and SVG of `fig`; return the PNG bytes for embedding.
+
+    With `palette` the PNG is stored with a reduced palette (line figures: the
+    dense phase portraits otherwise make PNGs of about 1 MB).
+    """
     import matplotlib.pyplot as plt
 
     from pamdyn.io import write_bytes, write_figure
 
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    png = buf.getvalue()
+    fig.savefig(buf, format="png", dpi=FIGURE_DPI)
+    png = _palette_png(buf.getvalue()) if palette else buf.getvalue()
     files.append(write_bytes(out / f"{stem}.png", png))
     files.append(write_figure(out / f"{stem}.svg", fig))
     plt.close(fig)
@@ -277,18 +350,21 @@ def run_reproduction(
     definitions: dict[str, paper.TransientDefinition] = {
         res: paper.paper_definition(res) for res in paper.RESONANCES
     }
+    evidence: dict[str, paper.FitEvidence] = {
+        res: paper.fit_evidence(res) for res in paper.RESONANCES
+    }
     scores: dict[str, paper.DefinitionScore | None] = {
-        res: paper.search_definitions(res, (definitions[res],))[0] for res in paper.RESONANCES
+        res: evidence[res].stated for res in paper.RESONANCES
     }
 
     step("Figures 3 and 4", 0.6)
     images: list[report.Image] = []
     for fig_spec, res in zip(data.figures, paper.RESONANCES, strict=True):
-        panels, fig_missing = _figure_panels(res, fig_spec.cases)
+        panels, fig_missing = _figure_panels(res, fig_spec.cases, results)
         missing += [w for w in fig_missing if w not in missing]
         fig = plot_paper_figure(panels, title=f"{fig_spec.title} (pamdyn)")
         stem = "figure3" if fig_spec.key == "fig3" else "figure4"
-        png, name = _save(fig, out, stem, files)
+        png, name = _save(fig, out, stem, files, palette=True)
         images.append(
             report.Image(
                 filename=name,
@@ -331,6 +407,18 @@ def run_reproduction(
                 "= ours/paper - 1; n/a = not available).",
                 f"numerical (simple): {definitions['simple'].describe()}",
                 f"numerical (principal): {definitions['principal'].describe()}",
+                *report.fit_notes(evidence),
+                "numerical/MMS amplitude columns: Table 2's reading above "
+                f"(simple: {definitions['simple'].amplitude_label}; principal: "
+                f"{definitions['principal'].amplitude_label}); steady and long-run "
+                "amplitudes are (max - min)/2, as everywhere else in pamdyn.",
+                "steady mean/amplitude: the exact periodic steady state of Eq. (7); where "
+                "'Floquet stable' is False it exists but is unstable, so no motion reaches it.",
+                f"long-run growth per window: amplitude over the last {paper.LONG_RUN_WINDOW} "
+                f"of {LONG_RUN_PERIODS} excitation periods / over the {paper.LONG_RUN_WINDOW} "
+                "before, from the static position; it can be below 1 for a Floquet-unstable "
+                "case because the decaying free motion still dominates then (the growth shows "
+                "later: see the note in Fig. 4).",
             ),
         )
     )
@@ -352,6 +440,7 @@ def run_reproduction(
         definitions=definitions,
         scores=scores,
         family_scores=family,
+        evidence=evidence,
         figures=images,
         errata=data.errata,
         unavailable=missing,
@@ -372,7 +461,7 @@ def run_reproduction(
         out_dir=out,
         files=tuple(files),
         results=results,
-        table=report.terminal_table(results),
+        table=report.terminal_table(results, evidence=evidence),
         unavailable=tuple(missing),
         elapsed_s=elapsed,
     )

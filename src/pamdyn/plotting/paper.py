@@ -87,16 +87,26 @@ def plot_paper_figure(
         fig.clear()
     axs = fig.subplots(n, 2, squeeze=False)
     letters = "abcdefghijklmnop"
-    styles = ({"color": "C1", "ls": "--", "lw": 1.1}, {"color": "C2", "ls": ":", "lw": 1.3})
+    # numerical: solid, thick, underneath; MMS: thin dashed/dotted on top, so both show
+    styles = (
+        {"color": "C1", "ls": (0, (4, 2)), "lw": 0.7},
+        {"color": "C3", "ls": (0, (1, 1.5)), "lw": 0.8},
+    )
     for i, panel in enumerate(panels):
         ax_t, ax_p = axs[i, 0], axs[i, 1]
         num = panel.numerical
         t, x, v = _first(num.t), _first(num.x) * 1e3, _first(num.v) * 1e3
-        ax_t.plot(t, x, color="C0", lw=0.9, label="numerical, Eq. (7)")
-        ax_p.plot(x, v, color="C0", lw=0.7, label="numerical, Eq. (7)")
+        ax_t.plot(t, x, color="C0", lw=2.2, alpha=0.45, label="numerical, Eq. (7)", zorder=2)
+        ax_p.plot(x, v, color="C0", lw=0.9, alpha=0.5, label="numerical, Eq. (7)", zorder=2)
         for (label, resp), style in zip(panel.mms, styles, strict=False):
-            ax_t.plot(_first(resp.t), _first(resp.x) * 1e3, label=label, **style)
-            ax_p.plot(_first(resp.x) * 1e3, _first(resp.v) * 1e3, label=label, **style)
+            ax_t.plot(_first(resp.t), _first(resp.x) * 1e3, label=label, zorder=3, **style)
+            ax_p.plot(
+                _first(resp.x) * 1e3,
+                _first(resp.v) * 1e3,
+                label=label,
+                zorder=3,
+                **{**style, "lw": 0.35},
+            )
         if panel.window_s is not None:
             ax_t.axvspan(
                 0.0,
@@ -106,14 +116,19 @@ def plot_paper_figure(
                 label=f"stretch measured in Table 2 ({panel.window_s:.2f} s)",
             )
         if panel.note:
+            import textwrap
+
             ax_t.text(
                 0.01,
-                0.02,
-                panel.note,
+                0.98,
+                "\n".join(textwrap.fill(n, 70) for n in panel.note.split("; ")),
                 transform=ax_t.transAxes,
                 fontsize="x-small",
-                va="bottom",
-                color="0.3",
+                va="top",
+                color="0.2",
+                zorder=6,
+                in_layout=False,
+                bbox={"boxstyle": "round,pad=0.2", "fc": "white", "alpha": 0.8, "lw": 0},
             )
         ax_t.set_xlabel("time t [s]")
         ax_t.set_ylabel("displacement x [mm]")
@@ -121,7 +136,7 @@ def plot_paper_figure(
         ax_p.set_ylabel("velocity dx/dt [mm/s]")
         ax_t.set_title(f"({letters[2 * i]}) time response: {panel.label}", fontsize="small")
         ax_p.set_title(f"({letters[2 * i + 1]}) phase portrait", fontsize="small")
-        ax_t.legend(loc="best", fontsize="x-small")
+        ax_t.legend(loc="lower right", fontsize="x-small", framealpha=0.85)
     fig.suptitle(title)
     return fig
 
