@@ -220,7 +220,6 @@ KNOWN_INCOMPLETE = frozenset(
         "pamdyn.sweep.store.decode_messages",
         "pamdyn.sweep.store.encode_messages",
         "pamdyn.sweep.store.netcdf_engine",
-        "pamdyn.system.PAMSystem",
     }
 )
 

@@ -258,6 +258,20 @@ class PAMSystem:
         r"""Return the cycle-averaged stiffness :math:`m\omega_0^2` in N/m, Eq. (5).
 
         Averages :math:`P^2` over a cycle, :math:`\langle P^2\rangle = P_m^2 + P_0^2/2`.
+
+        Parameters
+        ----------
+        pressure : HarmonicPressure
+            The pressure input :math:`P = P_m + P_0\sin\bar\Omega t` of Eq. (4)
+            (Pa, rad/s); its arrays broadcast against the system's.
+
+        Returns
+        -------
+        float or ndarray
+            :math:`k + (c_1 + c_2P_m + c_3(P_m^2 + P_0^2/2))/l_{max}` in N/m.  It
+            is *not* checked for sign: a value <= 0 means the muscle has overcome
+            the spring (`natural_frequency`, `equation` and `static_equilibrium`
+            raise then).
         """
         return as_real(self._mean_stiffness(pressure.mean, pressure.amplitude))
 
@@ -308,6 +322,26 @@ class PAMSystem:
         r"""Return the damping coefficient :math:`c` in N·s/m at this operating point.
 
         For `NondimensionalDamping` this is :math:`2\varepsilon\mu m\omega_0` (Eq. 6).
+
+        Parameters
+        ----------
+        pressure : HarmonicPressure
+            The pressure input :math:`P = P_m + P_0\sin\bar\Omega t` of Eq. (4)
+            (Pa, rad/s); its arrays broadcast against the system's.
+            Only used for `NondimensionalDamping`, through :math:`\omega_0`.
+
+        Returns
+        -------
+        float or ndarray
+            :math:`c` in N·s/m: the `ViscousDamping` coefficient as given, or
+            :math:`2\varepsilon\mu m\omega_0`, which depends on the operating
+            point through :math:`\omega_0`.
+
+        Raises
+        ------
+        ValueError
+            For `NondimensionalDamping`, if the mean effective stiffness is not
+            positive (no :math:`\omega_0`).
         """
         if isinstance(self.damping, ViscousDamping):
             return self.damping.coefficient
@@ -329,6 +363,18 @@ class PAMSystem:
         sign of :math:`f_1` corrected: ``docs/errata.md``).  At :math:`P_0 = 0` it
         is the exact static equilibrium at pressure :math:`P_m`.
 
+        Parameters
+        ----------
+        pressure : HarmonicPressure
+            The pressure input :math:`P = P_m + P_0\sin\bar\Omega t` of Eq. (4)
+            (Pa, rad/s); its arrays broadcast against the system's.
+
+        Returns
+        -------
+        float or ndarray
+            The mean position in m, measured from the unstressed position along
+            +x (downwards), with the broadcast shape.
+
         Raises
         ------
         ValueError
@@ -339,7 +385,20 @@ class PAMSystem:
         return as_real((W - np.asarray(self.muscle.offset(pressure.mean))) / K)
 
     def equation(self, pressure: HarmonicPressure) -> DimensionalEquation:
-        """Return Eq. (3) with Eq. (4) expanded in harmonics (see `DimensionalEquation`).
+        r"""Return Eq. (3) with Eq. (4) expanded in harmonics (see `DimensionalEquation`).
+
+        Parameters
+        ----------
+        pressure : HarmonicPressure
+            The pressure input :math:`P = P_m + P_0\sin\bar\Omega t` of Eq. (4)
+            (Pa, rad/s); its arrays broadcast against the system's.
+
+        Returns
+        -------
+        DimensionalEquation
+            :math:`c/m` (1/s), :math:`K_0, K_1, K_2` (1/s²), :math:`F_0, F_1`
+            (m/s²) and :math:`\bar\Omega` (rad/s), broadcast over the system and
+            the pressure.
 
         Raises
         ------
