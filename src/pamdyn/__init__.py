@@ -48,7 +48,12 @@ if TYPE_CHECKING:  # pragma: no cover - names for static analysis only
     from pamdyn.paper import load_paper, reproduce_table2
     from pamdyn.reproduce import run_reproduction
     from pamdyn.response import FrequencyResponse, frequency_response
-    from pamdyn.steady import SteadyState, periodic_steady_state, steady_state_physical
+    from pamdyn.steady import (
+        SteadyState,
+        periodic_steady_state,
+        shooting_steady_state,
+        steady_state_physical,
+    )
     from pamdyn.sweep import Grid, PointList, Sample, open_sweep, run_sweep, sweep_sensitivity
 
 __version__ = "0.1.0"
@@ -85,6 +90,7 @@ _LAZY: dict[str, str] = {
     "SteadyState": "pamdyn.steady",
     "periodic_steady_state": "pamdyn.steady",
     "steady_state_physical": "pamdyn.steady",
+    "shooting_steady_state": "pamdyn.steady",
     "Grid": "pamdyn.sweep",
     "PointList": "pamdyn.sweep",
     "Sample": "pamdyn.sweep",
@@ -138,6 +144,7 @@ __all__ = [
     "run_reproduction",
     "run_sweep",
     "safe_operating_map",
+    "shooting_steady_state",
     "simulate",
     "simulate_physical",
     "stability_chart",
