@@ -89,7 +89,24 @@ class MMSResponseCurve:
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class MMSBand:
-    """An instability band predicted by multiple scales (transition frequencies), in Hz."""
+    r"""An instability band predicted by multiple scales (transition frequencies), in Hz.
+
+    One tongue of `pamdyn.mms.transition_frequencies` (Eqs. 9-13 at first order,
+    the Hill expansion at second order), converted to Hz with the system's
+    :math:`\omega_0`, for overlay on a `FrequencyResponse`.  The record is not
+    validated: `FrequencyResponse` builds it only from finite bounds.
+
+    Attributes
+    ----------
+    label : str
+        Legend text, e.g. ``"MMS tongue, principal, order 1"``.
+    resonance : {"simple", "principal"}
+        The tongue near :math:`\Omega = 1` or :math:`\Omega = 2`.
+    order : {1, 2}
+        First-order multiple scales or the second-order Hill expansion.
+    lower_hz, upper_hz : float
+        Lower and upper transition frequency :math:`\Omega\omega_0/2\pi` in Hz.
+    """
 
     label: str
     resonance: str
@@ -163,11 +180,18 @@ class FrequencyResponse:
         return " ".join((self.steady.message, *self.notes))
 
     def to_xarray(self) -> Any:
-        """Return the curve as an `xarray.Dataset` over frequency (imports xarray).
+        r"""Return the curve as an `xarray.Dataset` over frequency (imports xarray).
 
         Variables ``mean``, ``amplitude``, ``peak_to_peak`` (mm), ``stable``,
         ``status``, the validity flags, and the coordinate ``Omega``; bands and
         notes go to the attributes.  Every variable carries its ``units``.
+
+        Returns
+        -------
+        xarray.Dataset
+            Dimension ``frequency`` (coordinate in Hz), with the variables
+            above; the attributes hold :math:`P_m`, :math:`P_0` (Pa),
+            :math:`\omega_0` (rad/s), the unstable bands and the notes.
         """
         import xarray as xr
 
@@ -200,7 +224,21 @@ class FrequencyResponse:
         )
 
     def at(self, frequency_hz: float) -> str:
-        """Return the steady state nearest to `frequency_hz` in words, with units."""
+        """Return the steady state nearest to `frequency_hz` in words, with units.
+
+        Parameters
+        ----------
+        frequency_hz : float
+            Excitation frequency in Hz; the nearest computed frequency is used
+            (no interpolation, and no check that it lies within the curve).
+
+        Returns
+        -------
+        str
+            The frequency used (Hz) and its Ω, the mean and amplitude in mm, and
+            the Floquet verdict on the trivial state ("stable", "UNSTABLE" or
+            "not checked").
+        """
         j = int(np.argmin(np.abs(self.frequency_hz - float(frequency_hz))))
         s = self.steady
         verdict = "not checked" if s.stable is None else ("stable" if s.stable[j] else "UNSTABLE")
