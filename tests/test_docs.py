@@ -197,7 +197,6 @@ KNOWN_INCOMPLETE = frozenset(
         "pamdyn.report.render_markdown",
         "pamdyn.report.table2_table",
         "pamdyn.report.terminal_table",
-        "pamdyn.steady.SteadyState",
         "pamdyn.sweep.executors.DaskExecutor",
         "pamdyn.sweep.executors.Executor",
         "pamdyn.sweep.executors.ProcessPoolExecutor",

@@ -567,7 +567,23 @@ class SteadyState:
         return fourier_series(self.harmonics, W[..., None] * t)
 
     def displacement_mm(self, t: ArrayLike) -> _FloatArray:
-        """Evaluate the steady orbit in mm at physical times `t` in s (shape ``shape + (m,)``)."""
+        r"""Evaluate the steady orbit in mm at physical times `t` in s (shape ``shape + (m,)``).
+
+        The Fourier series of `harmonics` at :math:`\Omega\tau = \bar\Omega t`,
+        times the length scale: the displacement :math:`Lx` of Eq. (7), mean
+        included, with the phase of the pressure :math:`P_m + P_0\sin\bar\Omega t`.
+
+        Parameters
+        ----------
+        t : array_like, shape (m,)
+            Times in s (any values: the orbit is periodic).
+
+        Returns
+        -------
+        ndarray, shape ``shape + (m,)``
+            Displacement in mm at each point and time; NaN where there is no
+            steady state.
+        """
         osc = self.oscillator
         tt = np.asarray(t, dtype=np.float64)
         W = np.broadcast_to(np.asarray(osc.excitation_frequency), self.shape)
@@ -577,7 +593,16 @@ class SteadyState:
         )
 
     def summary(self) -> str:
-        """Return a plain-text summary with units (of the first point of an array)."""
+        """Return a plain-text summary with units (of the first point of an array).
+
+        Returns
+        -------
+        str
+            Mean, amplitude and peak-to-peak in mm at the frequency in Hz (and
+            Ω), the Floquet verdict on the trivial state and the status message,
+            for the first point only (index ``(0, ...)``); see `message` for all
+            points.
+        """
         j = (0,) * len(self.shape)
         st = int(self.status[j])
         if self.stable is None:
