@@ -173,8 +173,6 @@ KNOWN_INCOMPLETE = frozenset(
     {
         "pamdyn.calibration.MuscleFit",
         "pamdyn.calibration.ResponseUncertainty",
-        "pamdyn.charts.CaseStability",
-        "pamdyn.charts.StabilityChart",
         "pamdyn.cli.app",
         "pamdyn.cli.main",
         "pamdyn.paper.Erratum",

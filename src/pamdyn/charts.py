@@ -179,7 +179,23 @@ class StabilityChart:
         return float(np.count_nonzero(~self.stable) / self.stable.size)
 
     def display(self, axis: Literal["x", "y"]) -> tuple[_FloatArray, str]:
-        """Return an axis in display units and its label with the unit."""
+        """Return an axis in display units and its label with the unit.
+
+        Parameters
+        ----------
+        axis : {"x", "y"}
+            Which axis.  Any value other than ``"x"`` is read as ``"y"`` (not
+            checked).
+
+        Returns
+        -------
+        values : ndarray
+            The axis values in its display unit (Hz, kPa, N/mm, kg or pure
+            numbers; see `CHART_PARAMETERS`).
+        label : str
+            The axis label with the unit in parentheses, e.g.
+            ``"pressure amplitude P0 (kPa)"``; no unit for a pure number.
+        """
         name = self.x_name if axis == "x" else self.y_name
         values = self.x if axis == "x" else self.y
         p = CHART_PARAMETERS[name]
@@ -192,6 +208,14 @@ class StabilityChart:
         Coordinates carry ``units`` and ``long_name`` attributes; data variables
         are ``stable``, ``max_abs_multiplier``, ``growth_rate_per_s`` (1/s),
         ``growth_rate`` (1/τ), ``multiplier_sign``, ``Omega`` and ``omega0`` (rad/s).
+
+        Returns
+        -------
+        xarray.Dataset
+            Dimensions ``(y_name, x_name)``, coordinates in display units (see
+            `display`); the attributes hold the title, the stability tolerance,
+            the Floquet method and message, the fixed parameters (in display
+            units, the unit in the key) and the notes.
         """
         import xarray as xr
 
@@ -649,7 +673,17 @@ class CaseStability:
         return self.floquet.growth_rate_per_s
 
     def rows(self) -> list[dict[str, Any]]:
-        """Return one dict per (case, Ω) with units in the keys (for tables and CSV)."""
+        r"""Return one dict per (case, Ω) with units in the keys (for tables and CSV).
+
+        Returns
+        -------
+        list of dict
+            Case by case, Ω by Ω (``n_cases * n_ratios`` rows), with the keys
+            ``"case"``, ``"k (N/mm)"``, ``"P0 (kPa)"``, ``"Pm (kPa)"``, ``"mu"``,
+            ``"Omega"``, ``"frequency (Hz)"`` (:math:`\Omega\omega_0/2\pi`),
+            ``"stable"`` (bool), ``"max |rho|"`` and ``"growth rate (1/s)"``;
+            values are Python floats, str and bool.
+        """
         out = []
         f = self.floquet
         for i, label in enumerate(self.labels):
@@ -673,7 +707,17 @@ class CaseStability:
         return out
 
     def to_xarray(self) -> Any:
-        """Return the table as an `xarray.Dataset` over (case, Omega) (imports xarray)."""
+        """Return the table as an `xarray.Dataset` over (case, Omega) (imports xarray).
+
+        Returns
+        -------
+        xarray.Dataset
+            Variables ``stable``, ``max_abs_multiplier`` and ``growth_rate_per_s``
+            (1/s) over ``(case, Omega)``, and ``stiffness`` (N/mm), ``amplitude``
+            and ``mean`` (kPa) and ``mu`` over ``case``; every variable carries
+            its ``units``.  The attributes hold the stability tolerance and the
+            Floquet message.
+        """
         import xarray as xr
 
         f = self.floquet
