@@ -964,7 +964,8 @@ def fit_evidence(resonance: Resonance, *, samples_per_period: int = 128) -> FitE
     same_score = next(s for s in scores if s.definition == same)
     return FitEvidence(
         resonance=resonance,
-        stated=search_definitions(resonance, (stated,))[0],
+        # same sampling as the Table 2 columns of `reproduce_table2`, so the numbers agree
+        stated=search_definitions(resonance, (stated,), samples_per_period=512)[0],
         printed_best=scores[0],
         printed_same_window=same_score,
         searched=search_size(),
