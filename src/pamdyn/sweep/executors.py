@@ -44,7 +44,29 @@ class Executor(Protocol):
     def map_unordered(
         self, fn: Callable[[Any], Any], tasks: Iterable[Task]
     ) -> Iterator[tuple[int, Any]]:
-        """Yield ``(key, fn(payload))`` for every ``(key, payload)`` in `tasks`, as they finish."""
+        """Yield ``(key, fn(payload))`` for every ``(key, payload)`` in `tasks`, as they finish.
+
+        Parameters
+        ----------
+        fn : callable
+            Called as ``fn(payload)``, possibly in another process or on another
+            machine, so it and the payloads must be picklable.
+        tasks : iterable of (int, object)
+            ``(key, payload)`` pairs; read lazily, so that a sweep of many points
+            never holds them all.
+
+        Yields
+        ------
+        key : int
+            The key of a finished task.
+        result : object
+            ``fn(payload)`` for that task.
+
+        Raises
+        ------
+        Exception
+            Whatever `fn` raises, when its result is reached.
+        """
         ...
 
     def close(self) -> None:
@@ -75,7 +97,27 @@ class SerialExecutor(_Closing):
     def map_unordered(
         self, fn: Callable[[Any], Any], tasks: Iterable[Task]
     ) -> Iterator[tuple[int, Any]]:
-        """Yield ``(key, fn(payload))`` in task order."""
+        """Yield ``(key, fn(payload))`` in task order.
+
+        Parameters
+        ----------
+        fn : callable
+            Called as ``fn(payload)`` in this process.
+        tasks : iterable of (int, object)
+            ``(key, payload)`` pairs; read lazily, one at a time.
+
+        Yields
+        ------
+        key : int
+            The key of a finished task.
+        result : object
+            ``fn(payload)`` for that task.
+
+        Raises
+        ------
+        Exception
+            Whatever `fn` raises; the remaining tasks are not run.
+        """
         for key, payload in tasks:
             yield key, fn(payload)
 
@@ -143,7 +185,29 @@ class ProcessPoolExecutor(_Closing):
     def map_unordered(
         self, fn: Callable[[Any], Any], tasks: Iterable[Task]
     ) -> Iterator[tuple[int, Any]]:
-        """Yield ``(key, fn(payload))`` as the workers finish them."""
+        """Yield ``(key, fn(payload))`` as the workers finish them.
+
+        Parameters
+        ----------
+        fn : callable
+            Called as ``fn(payload)`` in a worker process, so it and the payloads
+            must be picklable (a module-level function).
+        tasks : iterable of (int, object)
+            ``(key, payload)`` pairs; read lazily: at most `max_pending` are in flight.
+
+        Yields
+        ------
+        key : int
+            The key of a finished task.
+        result : object
+            ``fn(payload)`` for that task.
+
+        Raises
+        ------
+        Exception
+            Whatever `fn` raises, re-raised here; tasks still pending are
+            cancelled.
+        """
         import concurrent.futures as cf
 
         pool = self._get_pool()
@@ -266,7 +330,30 @@ class DaskExecutor(_Closing):
     def map_unordered(
         self, fn: Callable[[Any], Any], tasks: Iterable[Task]
     ) -> Iterator[tuple[int, Any]]:
-        """Yield ``(key, fn(payload))`` as the cluster finishes them."""
+        """Yield ``(key, fn(payload))`` as the cluster finishes them.
+
+        Parameters
+        ----------
+        fn : callable
+            Called as ``fn(payload)`` on a Dask worker, so it and the payloads
+            must be picklable and importable there.
+        tasks : iterable of (int, object)
+            ``(key, payload)`` pairs; read lazily: at most `max_pending` (default
+            twice the cluster's threads) are in flight.
+
+        Yields
+        ------
+        key : int
+            The key of a finished task.
+        result : object
+            ``fn(payload)`` for that task.
+
+        Raises
+        ------
+        Exception
+            Whatever `fn` raises, re-raised here; tasks still pending are
+            cancelled.
+        """
         import uuid
 
         client = self.client
@@ -326,11 +413,20 @@ def make_executor(executor: Executor | str | None = None, **options: Any) -> Exe
         ``"tcp://host:8786"`` (any string with ``://``).
     **options
         Keyword arguments of the executor's class (e.g. ``max_workers=4``).
+        Ignored (silently) for ``"serial"``, None and an executor instance.
+
+    Returns
+    -------
+    Executor
+        `executor` itself, a `SerialExecutor`, a `ProcessPoolExecutor` or a
+        `DaskExecutor` (for ``"dask"`` or an address; it connects on first use).
 
     Raises
     ------
     ValueError
         For an unknown name.
+    TypeError
+        If `executor` is neither None, a str nor an `Executor`.
     """
     if executor is None or executor == "serial":
         return SerialExecutor()
