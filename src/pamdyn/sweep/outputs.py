@@ -178,7 +178,26 @@ class Output:
     defaults: Mapping[str, Any] = field(default_factory=dict)
 
     def options(self, given: Mapping[str, Any] | None = None) -> dict[str, Any]:
-        """Return the defaults updated with `given`; unknown option names raise."""
+        """Return the defaults updated with `given`; unknown option names raise.
+
+        Parameters
+        ----------
+        given : mapping of str to object, optional
+            Options of this output from `SweepSpec.options` (the sweep file's
+            ``[options.<name>]`` table); every key must be a key of `defaults`.
+            None means no options.
+
+        Returns
+        -------
+        dict
+            `defaults` with the given values replacing them (values are not
+            type-checked here).
+
+        Raises
+        ------
+        ValueError
+            If `given` has a key that is not in `defaults`.
+        """
         given = dict(given or {})
         unknown = sorted(set(given) - set(self.defaults))
         if unknown:
@@ -195,6 +214,18 @@ OUTPUTS: dict[str, Output] = {}
 
 def register_output(output: Output, *, replace: bool = False) -> Output:
     """Add `output` to `OUTPUTS` and return it.
+
+    Parameters
+    ----------
+    output : Output
+        The output to register under ``output.name``.
+    replace : bool, optional
+        Replace an output already registered under that name (default False).
+
+    Returns
+    -------
+    Output
+        `output` itself (so that ``MINE = register_output(Output(...))`` works).
 
     Raises
     ------
@@ -218,7 +249,23 @@ def register_output(output: Output, *, replace: bool = False) -> Output:
 
 
 def get_output(name: str) -> Output:
-    """Return the registered output `name`; unknown names raise `ValueError`."""
+    """Return the registered output `name`; unknown names raise `ValueError`.
+
+    Parameters
+    ----------
+    name : str
+        A key of `OUTPUTS`.
+
+    Returns
+    -------
+    Output
+        The registered output.
+
+    Raises
+    ------
+    ValueError
+        If no output of that name is registered; the message lists those that are.
+    """
     try:
         return OUTPUTS[name]
     except KeyError:
@@ -233,12 +280,31 @@ def _importable(module: str) -> bool:
 
 
 def available_outputs() -> dict[str, bool]:
-    """Return output name -> whether the modules it needs are importable."""
+    """Return output name -> whether the modules it needs are importable.
+
+    Returns
+    -------
+    dict of str to bool
+        One entry per registered output, in registration order; True when every
+        module of its `Output.requires` can be found (it is not imported).
+    """
     return {name: all(_importable(m) for m in o.requires) for name, o in OUTPUTS.items()}
 
 
 def check_available(names: Sequence[str]) -> None:
-    """Raise `ValueError` if an output in `names` needs a module that is missing."""
+    """Raise `ValueError` if an output in `names` needs a module that is missing.
+
+    Parameters
+    ----------
+    names : sequence of str
+        Names of registered outputs (e.g. `SweepSpec.outputs`).
+
+    Raises
+    ------
+    ValueError
+        If a name is not registered, or an output needs a module that cannot be
+        found; the first such name is reported.
+    """
     for name in names:
         out = get_output(name)
         missing = [m for m in out.requires if not _importable(m)]
