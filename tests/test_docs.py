@@ -195,7 +195,6 @@ KNOWN_INCOMPLETE = frozenset(
         "pamdyn.report.render_markdown",
         "pamdyn.report.table2_table",
         "pamdyn.report.terminal_table",
-        "pamdyn.sweep.sensitivity.SensitivityResult",
         "pamdyn.sweep.spec.Grid",
         "pamdyn.sweep.spec.PointList",
         "pamdyn.sweep.spec.Sample",

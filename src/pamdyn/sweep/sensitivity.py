@@ -97,13 +97,32 @@ class SensitivityResult:
         return {p: float(v) for p, v in zip(self.parameters, self.indices[name], strict=True)}
 
     def ranking(self) -> tuple[str, ...]:
-        """Return the parameters, most influential first (by ``ST`` or ``mu_star``)."""
+        """Return the parameters, most influential first (by ``ST`` or ``mu_star``).
+
+        Returns
+        -------
+        tuple of str
+            `parameters` sorted by decreasing total-order Sobol index ``ST``, or
+            Morris ``mu_star``; ties keep the order of `parameters`, NaN indices
+            come last.
+        """
         key = self.indices["ST" if self.method == "sobol" else "mu_star"]
         order = np.argsort(-np.asarray(key), kind="stable")
         return tuple(self.parameters[i] for i in order)
 
     def to_xarray(self) -> Any:
-        """Return the indices as an `xarray.Dataset` over the dimension ``parameter``."""
+        """Return the indices as an `xarray.Dataset` over the dimension ``parameter``.
+
+        Returns
+        -------
+        xarray.Dataset
+            One variable per entry of `indices`, with ``units`` ``"1"`` (Sobol)
+            or the output's `units` (Morris); coordinates ``parameter`` and its
+            range ``lower``, ``upper`` (SI values; each parameter has its own
+            unit, so the coordinates carry no ``units`` attribute); the
+            attributes hold the method, output, number of evaluations, seed and
+            confidence level.
+        """
         import xarray as xr
 
         units = "1" if self.method == "sobol" else self.units
