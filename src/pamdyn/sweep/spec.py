@@ -220,6 +220,17 @@ _ALIASES: dict[str, str] = {
 def canonical_name(name: str) -> str:
     """Return the canonical parameter name for `name` or one of its aliases.
 
+    Parameters
+    ----------
+    name : str
+        A key of `PARAMETERS` or one of its aliases (e.g. the case-file spelling
+        ``"system.stiffness"``); case-sensitive.
+
+    Returns
+    -------
+    str
+        The key of `PARAMETERS`.
+
     Raises
     ------
     ValueError
@@ -320,7 +331,22 @@ class Grid:
         return math.prod(self.shape)
 
     def values(self, start: int, stop: int) -> dict[str, _FloatArray]:
-        """Return the varied parameters of points ``start .. stop - 1``, flat."""
+        """Return the varied parameters of points ``start .. stop - 1``, flat.
+
+        Points are numbered in C order over the axes (the last axis varies
+        fastest).
+
+        Parameters
+        ----------
+        start, stop : int
+            Flat point numbers, ``0 <= start <= stop <= n_points``; a point beyond the grid raises
+            `ValueError` (from `numpy.unravel_index`).
+
+        Returns
+        -------
+        dict of str to ndarray
+            Parameter name -> values of shape ``(stop - start,)`` in SI units.
+        """
         idx = np.unravel_index(np.arange(start, stop), self.shape)
         return {
             name: np.asarray(np.asarray(axis)[i])
@@ -328,7 +354,13 @@ class Grid:
         }
 
     def to_dict(self) -> dict[str, Any]:
-        """Return a JSON-compatible description (see `SweepSpec.to_dict`)."""
+        """Return a JSON-compatible description (see `SweepSpec.to_dict`).
+
+        Returns
+        -------
+        dict
+            ``{"grid": {name: [values, ...]}}``, which `SweepSpec.from_dict` reads back.
+        """
         return {"grid": {k: np.asarray(v).tolist() for k, v in self.axes.items()}}
 
 
@@ -373,11 +405,29 @@ class PointList:
         return self.shape[0]
 
     def values(self, start: int, stop: int) -> dict[str, _FloatArray]:
-        """Return the varied parameters of points ``start .. stop - 1``."""
+        """Return the varied parameters of points ``start .. stop - 1``.
+
+        Parameters
+        ----------
+        start, stop : int
+            Flat point numbers, ``0 <= start <= stop <= n_points`` (not checked: a range beyond the
+            list is cut short, as a slice is).
+
+        Returns
+        -------
+        dict of str to ndarray
+            Parameter name -> values of shape ``(stop - start,)`` in SI units.
+        """
         return {name: np.asarray(v)[start:stop] for name, v in self.points.items()}
 
     def to_dict(self) -> dict[str, Any]:
-        """Return a JSON-compatible description (see `SweepSpec.to_dict`)."""
+        """Return a JSON-compatible description (see `SweepSpec.to_dict`).
+
+        Returns
+        -------
+        dict
+            ``{"points": {name: [values, ...]}}``, which `SweepSpec.from_dict` reads back.
+        """
         return {"points": {k: np.asarray(v).tolist() for k, v in self.points.items()}}
 
 
@@ -485,11 +535,33 @@ class Sample:
         return self.n
 
     def values(self, start: int, stop: int) -> dict[str, _FloatArray]:
-        """Return the varied parameters of points ``start .. stop - 1``."""
+        """Return the varied parameters of points ``start .. stop - 1``.
+
+        The points are those of `points`, generated once from the seed.
+
+        Parameters
+        ----------
+        start, stop : int
+            Flat point numbers, ``0 <= start <= stop <= n_points`` (not checked, as for
+            `PointList.values`).
+
+        Returns
+        -------
+        dict of str to ndarray
+            Parameter name -> values of shape ``(stop - start,)`` in SI units.
+        """
         return self.points.values(start, stop)
 
     def to_dict(self) -> dict[str, Any]:
-        """Return a JSON-compatible description (see `SweepSpec.to_dict`)."""
+        """Return a JSON-compatible description (see `SweepSpec.to_dict`).
+
+        Returns
+        -------
+        dict
+            ``{"sample": {"method": ..., "n": ..., "seed": ..., "ranges": {name:
+            [lower, upper]}}}``, which `SweepSpec.from_dict` reads back (the
+            points are regenerated from the seed, not stored).
+        """
         return {
             "sample": {
                 "method": self.method,
@@ -616,14 +688,39 @@ class SweepSpec:
         return -(-self.n_points // self.chunk_size)
 
     def chunk_bounds(self, index: int) -> tuple[int, int]:
-        """Return ``(start, stop)`` of chunk `index` in the flat point numbering."""
+        """Return ``(start, stop)`` of chunk `index` in the flat point numbering.
+
+        Parameters
+        ----------
+        index : int
+            Chunk number, ``0 <= index < n_chunks``.
+
+        Returns
+        -------
+        start, stop : int
+            The chunk holds points ``start .. stop - 1``; only the last chunk
+            may hold fewer than `chunk_size` points.
+
+        Raises
+        ------
+        ValueError
+            If `index` is out of range.
+        """
         if not 0 <= index < self.n_chunks:
             raise ValueError(f"`index` must be in [0, {self.n_chunks}); got {index!r}.")
         start = index * self.chunk_size
         return start, min(start + self.chunk_size, self.n_points)
 
     def constants(self) -> dict[str, float]:
-        """Return every parameter that is not varied, at its fixed or Table 1 value."""
+        """Return every parameter that is not varied, at its fixed or Table 1 value.
+
+        Returns
+        -------
+        dict of str to float
+            Parameter name -> SI value: the `fixed` values, and the Table 1
+            default of every other parameter that is neither varied nor
+            excluded by a given parameter of an exclusive pair (see `EXCLUSIVE`).
+        """
         given = set(self.fixed) | set(self.design.names)
         out: dict[str, float] = {}
         for name, p in PARAMETERS.items():
@@ -638,7 +735,25 @@ class SweepSpec:
         return out
 
     def chunk_parameters(self, index: int) -> dict[str, _FloatArray | float]:
-        """Return all parameters of chunk `index`: varied (arrays) and constant (floats)."""
+        """Return all parameters of chunk `index`: varied (arrays) and constant (floats).
+
+        Parameters
+        ----------
+        index : int
+            Chunk number, ``0 <= index < n_chunks``.
+
+        Returns
+        -------
+        dict of str to ndarray or float
+            `constants` updated with the varied parameters of the chunk's points
+            (arrays of shape ``(stop - start,)``), SI units; the input of
+            `pamdyn.sweep.outputs.build_model`.
+
+        Raises
+        ------
+        ValueError
+            If `index` is out of range.
+        """
         start, stop = self.chunk_bounds(index)
         params: dict[str, _FloatArray | float] = dict(self.constants())
         params.update(self.design.values(start, stop))
@@ -646,7 +761,15 @@ class SweepSpec:
 
     # --------------------------------------------------------------- serialisation
     def to_dict(self) -> dict[str, Any]:
-        """Return a JSON-compatible description that `from_dict` turns back into the spec."""
+        """Return a JSON-compatible description that `from_dict` turns back into the spec.
+
+        Returns
+        -------
+        dict
+            The design's entry (``"grid"``, ``"points"`` or ``"sample"``; see
+            `Grid.to_dict`) and ``"outputs"``, ``"fixed"`` (SI), ``"options"``,
+            ``"chunk_size"`` and ``"title"``.
+        """
         return {
             **self.design.to_dict(),
             "outputs": list(self.outputs),
@@ -658,7 +781,26 @@ class SweepSpec:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> SweepSpec:
-        """Rebuild a spec from `to_dict` output (as stored in a sweep's manifest)."""
+        """Rebuild a spec from `to_dict` output (as stored in a sweep's manifest).
+
+        Parameters
+        ----------
+        data : mapping
+            As returned by `to_dict`; ``"fixed"``, ``"options"``, ``"chunk_size"``
+            and ``"title"`` may be missing (defaults of `SweepSpec`).
+
+        Returns
+        -------
+        SweepSpec
+            The spec, validated again.
+
+        Raises
+        ------
+        KeyError
+            If `data` has no design entry or no ``"outputs"``.
+        ValueError
+            If the rebuilt spec is invalid (see `SweepSpec`).
+        """
         return cls(
             design=_design_from_dict(data),
             outputs=tuple(data["outputs"]),
@@ -669,6 +811,13 @@ class SweepSpec:
         )
 
     def fingerprint(self) -> str:
-        """Return a SHA-256 of the spec; a resumed sweep must have the same fingerprint."""
+        """Return a SHA-256 of the spec; a resumed sweep must have the same fingerprint.
+
+        Returns
+        -------
+        str
+            64 hexadecimal digits: the hash of `to_dict` as canonical JSON
+            (sorted keys).  Every field counts, the `title` included.
+        """
         text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode("utf-8")).hexdigest()
