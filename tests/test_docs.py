@@ -195,10 +195,6 @@ KNOWN_INCOMPLETE = frozenset(
         "pamdyn.report.render_markdown",
         "pamdyn.report.table2_table",
         "pamdyn.report.terminal_table",
-        "pamdyn.sweep.store.SweepStore",
-        "pamdyn.sweep.store.decode_messages",
-        "pamdyn.sweep.store.encode_messages",
-        "pamdyn.sweep.store.netcdf_engine",
     }
 )
 

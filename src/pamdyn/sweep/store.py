@@ -77,6 +77,11 @@ def netcdf_engine() -> Literal["h5netcdf", "scipy"]:
 
     ``"h5netcdf"`` (NetCDF-4) when h5py is installed, else ``"scipy"`` (NetCDF-3
     64-bit offset; SciPy is always there).  Both are read back by `open_sweep`.
+
+    Returns
+    -------
+    {"h5netcdf", "scipy"}
+        The ``engine`` argument for `xarray.Dataset.to_netcdf`.
     """
     import importlib.util
 
@@ -106,7 +111,20 @@ def _read_engine(path: Path) -> Literal["h5netcdf", "scipy"]:
 
 
 def encode_messages(messages: Any) -> tuple[np.ndarray, list[str]]:
-    """Return int32 codes into a table of the unique `messages` and the table (``[0] == ""``)."""
+    """Return int32 codes into a table of the unique `messages` and the table (``[0] == ""``).
+
+    Parameters
+    ----------
+    messages : sequence of str
+        One message per point; ``""`` for none.
+
+    Returns
+    -------
+    codes : ndarray of int32, shape (len(messages),)
+        Index of each message in `table`.
+    table : list of str
+        The distinct messages in order of first appearance, after ``""`` (code 0).
+    """
     table = [""]
     index = {"": 0}
     codes = np.empty(len(messages), dtype=np.int32)
@@ -146,7 +164,20 @@ def open_sweep(path: str | Path) -> Any:
 
 
 def decode_messages(dataset: Any) -> Any:
-    """Return `dataset` with a ``message`` (str) variable decoded from ``message_code``."""
+    """Return `dataset` with a ``message`` (str) variable decoded from ``message_code``.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        A sweep result or chunk: ``message_code`` (integer codes) with the JSON
+        list of messages in its ``messages`` attribute.
+
+    Returns
+    -------
+    xarray.Dataset
+        A new dataset with ``message`` (str, the dimensions of
+        ``message_code``) added; `dataset` itself if it has no ``message_code``.
+    """
     if "message_code" not in dataset:
         return dataset
     table = np.array(json.loads(dataset["message_code"].attrs["messages"]), dtype=object)
@@ -214,7 +245,18 @@ class SweepStore:
         return self.parts / "log.jsonl"
 
     def chunk_path(self, index: int) -> Path:
-        """Return the file of chunk `index`."""
+        """Return the file of chunk `index`.
+
+        Parameters
+        ----------
+        index : int
+            Chunk number, ``0 <= index < n_chunks`` of the spec (not checked).
+
+        Returns
+        -------
+        Path
+            ``parts / "chunk-<index, 6 digits>.nc"``; it may not exist yet.
+        """
         return self.parts / f"chunk-{index:06d}.nc"
 
     @property
@@ -225,6 +267,16 @@ class SweepStore:
     # ------------------------------------------------------------------ manifest
     def create(self, spec: SweepSpec, *, overwrite: bool = False) -> None:
         """Start a new store for `spec`.
+
+        Writes the manifest and logs ``created``.
+
+        Parameters
+        ----------
+        spec : SweepSpec
+            The sweep to store.
+        overwrite : bool, optional
+            Delete an existing final file and the files of an existing parts
+            directory first (default False).
 
         Raises
         ------
@@ -257,7 +309,22 @@ class SweepStore:
         self.log("created", n_points=spec.n_points, n_chunks=spec.n_chunks)
 
     def manifest(self) -> dict[str, Any]:
-        """Return the manifest; raise `FileNotFoundError` if the sweep was never started."""
+        """Return the manifest; raise `FileNotFoundError` if the sweep was never started.
+
+        Returns
+        -------
+        dict
+            ``format``, ``fingerprint``, ``n_points``, ``n_chunks``,
+            ``pamdyn_version``, ``created`` (UTC, ISO 8601) and ``spec``
+            (`SweepSpec.to_dict`).
+
+        Raises
+        ------
+        FileNotFoundError
+            If there is no manifest.
+        ValueError
+            If the manifest has another `FORMAT`.
+        """
         try:
             data: dict[str, Any] = json.loads(self.manifest_path.read_text(encoding="utf-8"))
         except FileNotFoundError:
@@ -271,11 +338,35 @@ class SweepStore:
         return data
 
     def spec(self) -> SweepSpec:
-        """Return the spec stored in the manifest (to resume without the spec file)."""
+        """Return the spec stored in the manifest (to resume without the spec file).
+
+        Returns
+        -------
+        SweepSpec
+            `SweepSpec.from_dict` of the manifest's ``spec``.
+
+        Raises
+        ------
+        FileNotFoundError
+            If there is no manifest.
+        """
         return SweepSpec.from_dict(self.manifest()["spec"])
 
     def check_spec(self, spec: SweepSpec) -> None:
-        """Raise `ValueError` unless `spec` is the spec this store was created for."""
+        """Raise `ValueError` unless `spec` is the spec this store was created for.
+
+        Parameters
+        ----------
+        spec : SweepSpec
+            The spec to compare, by `SweepSpec.fingerprint`.
+
+        Raises
+        ------
+        ValueError
+            If the fingerprints differ.
+        FileNotFoundError
+            If there is no manifest.
+        """
         stored = self.manifest()["fingerprint"]
         if stored != spec.fingerprint():
             raise ValueError(
@@ -286,7 +377,16 @@ class SweepStore:
 
     # ------------------------------------------------------------------ log
     def log(self, event: str, **data: Any) -> None:
-        """Append one event to the log and flush it to disk."""
+        """Append one event to the log and flush it to disk.
+
+        Parameters
+        ----------
+        event : str
+            The event name (``"created"``, ``"resumed"``, ``"written"``, ...).
+        **data
+            Further JSON-serialisable fields of the record; the record also gets
+            ``time`` (Unix time, s) and ``pid``.
+        """
         record = {"time": time.time(), "event": event, "pid": os.getpid(), **data}
         with open(self.log_path, "a", encoding="utf-8") as fh:
             fh.write(json.dumps(record) + "\n")
@@ -294,7 +394,14 @@ class SweepStore:
             os.fsync(fh.fileno())
 
     def events(self) -> list[dict[str, Any]]:
-        """Return the logged events, oldest first."""
+        """Return the logged events, oldest first.
+
+        Returns
+        -------
+        list of dict
+            One record per readable line of the log (a line cut short by a kill
+            is skipped); empty if there is no log.
+        """
         try:
             lines = self.log_path.read_text(encoding="utf-8").splitlines()
         except FileNotFoundError:
@@ -307,7 +414,15 @@ class SweepStore:
 
     # ------------------------------------------------------------------ chunks
     def done_chunks(self) -> set[int]:
-        """Return the indices of the chunks whose file is present."""
+        """Return the indices of the chunks whose file is present.
+
+        Returns
+        -------
+        set of int
+            Chunk numbers of the complete chunk files (files are written
+            atomically, so a present file is complete); empty if there is no
+            parts directory.
+        """
         if not self.parts.is_dir():
             return set()
         out = set()
@@ -318,7 +433,13 @@ class SweepStore:
         return out
 
     def clean_temporary(self) -> int:
-        """Remove temporary files left by an interrupted write; return how many."""
+        """Remove temporary files left by an interrupted write; return how many.
+
+        Returns
+        -------
+        int
+            The number of ``.*.tmp`` files removed from the parts directory.
+        """
         count = 0
         if self.parts.is_dir():
             for f in self.parts.glob(".*.tmp"):
@@ -340,6 +461,25 @@ class SweepStore:
 
         `seconds` and `cpu_seconds` (wall-clock and CPU time of the computation, s) go
         into the log entry.
+
+        Parameters
+        ----------
+        spec : SweepSpec
+            The sweep (gives the chunk's point numbers).
+        index : int
+            Chunk number, ``0 <= index < spec.n_chunks``.
+        result : mapping
+            ``{"values": {variable: array (n,)}, "status": array (n,),
+            "message": sequence of str (n,), "warnings": sequence of str}``
+            (``warnings`` optional), n the number of points of the chunk.
+        seconds, cpu_seconds : float, optional
+            Wall-clock and CPU time of the computation in s (default 0).
+
+        Raises
+        ------
+        ValueError
+            If `index` is out of range, or the arrays of `result` do not have
+            one entry per point of the chunk.
         """
         import xarray as xr
 
@@ -374,7 +514,24 @@ class SweepStore:
         )
 
     def read_chunk(self, index: int) -> Any:
-        """Return chunk `index` as a loaded `xarray.Dataset`."""
+        """Return chunk `index` as a loaded `xarray.Dataset`.
+
+        Parameters
+        ----------
+        index : int
+            Chunk number, ``0 <= index < n_chunks`` of the spec.
+
+        Returns
+        -------
+        xarray.Dataset
+            The chunk's variables, ``status`` and ``message_code`` over
+            ``point`` (flat point numbers), loaded into memory.
+
+        Raises
+        ------
+        FileNotFoundError
+            If the chunk file does not exist.
+        """
         import xarray as xr
 
         path = self.chunk_path(index)
@@ -389,8 +546,21 @@ class SweepStore:
         samples), the varied parameters as coordinates and the constant ones as
         scalar coordinates -- all with a ``units`` attribute -- one variable per
         output variable (``units``, ``long_name``), ``status`` (int8, see the
-        ``status_meanings`` attribute) and ``message`` (str) per point, and the
-        full spec (JSON), its fingerprint and the pamdyn version as attributes.
+        ``status_meanings`` attribute) and ``message_code`` per point (codes into
+        its ``messages`` attribute; `decode_messages` turns them into
+        ``message``), and the full spec (JSON), its fingerprint and the pamdyn
+        version as attributes.
+
+        Parameters
+        ----------
+        spec : SweepSpec
+            The spec the chunks were computed for.  It is not compared with the
+            manifest here (see `check_spec`).
+
+        Returns
+        -------
+        xarray.Dataset
+            The combined results, in memory.
 
         Raises
         ------
@@ -505,7 +675,20 @@ class SweepStore:
         return ds
 
     def write_result(self, dataset: Any) -> Path:
-        """Write the combined dataset to `path` atomically (NetCDF-4, h5netcdf)."""
+        """Write the combined dataset to `path` atomically (NetCDF-4, h5netcdf).
+
+        Falls back to NetCDF-3 (SciPy) when h5py is missing (see `netcdf_engine`).
+
+        Parameters
+        ----------
+        dataset : xarray.Dataset
+            The dataset from `combine`.
+
+        Returns
+        -------
+        Path
+            `path`; its parent directory is created if needed.
+        """
         self.path.parent.mkdir(parents=True, exist_ok=True)
         with _atomic(self.path) as tmp:
             dataset.to_netcdf(tmp, engine=netcdf_engine())
