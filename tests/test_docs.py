@@ -171,8 +171,6 @@ def _constant_documented(modname: str, name: str) -> bool:
 #: checked strictly.
 KNOWN_INCOMPLETE = frozenset(
     {
-        "pamdyn.calibration.MuscleFit",
-        "pamdyn.calibration.ResponseUncertainty",
         "pamdyn.cli.app",
         "pamdyn.cli.main",
         "pamdyn.paper.Erratum",
@@ -193,8 +191,6 @@ KNOWN_INCOMPLETE = frozenset(
         "pamdyn.report.Table",
         "pamdyn.report.render_html",
         "pamdyn.report.render_markdown",
-        "pamdyn.report.table2_table",
-        "pamdyn.report.terminal_table",
     }
 )
 
@@ -207,6 +203,13 @@ def _param(module: str, name: str):
 
 
 PUBLIC = [_param(m, n) for m, n in _public_names()]
+
+
+def test_known_incomplete_names_are_public_names():
+    # A name that moved (its home module changed) or was removed would otherwise stay
+    # listed forever without being checked.
+    stale = KNOWN_INCOMPLETE - {f"{m}.{n}" for m, n in _public_names()}
+    assert not stale, f"not public names (moved or removed?): {sorted(stale)}"
 
 
 @pytest.mark.parametrize(("module", "name"), PUBLIC)
