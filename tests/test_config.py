@@ -294,3 +294,20 @@ def test_chart_axes_are_those_of_pamdyn_charts():
     from pamdyn.config import CHART_AXES
 
     assert set(CHART_AXES) == set(CHART_PARAMETERS)
+
+
+@pytest.mark.parametrize(("Pm", "P0"), [(30e3, 7e3), (50e3, 10e3)])
+def test_too_soft_spring_states_the_minimum_stiffness(tmp_path, Pm, P0):
+    # closed form, Eq. (5): k_eff = k + (c1 + c2 Pm + c3 (Pm^2 + P0^2/2))/lmax > 0, so
+    # k must exceed -(c1 + c2 Pm + c3 (Pm^2 + P0^2/2))/lmax (muscle constants of Table 1)
+    mus = PAMSystem.from_paper().muscle
+    k_min = -(mus.c1 + mus.c2 * Pm + mus.c3 * (Pm**2 + P0**2 / 2)) / mus.lmax
+    path = tmp_path / "soft.toml"
+    path.write_text(
+        f'[system]\nstiffness = "1 N/m"\n[pressure]\nmean = "{Pm} Pa"\namplitude = "{P0} Pa"\n'
+    )
+    with pytest.raises(CaseError) as info:
+        load_case(path)
+    problem = info.value.problem
+    assert f"the stiffness k must exceed {k_min / 1e3:.4g} N/mm" in problem
+    assert problem.endswith("Use a stiffer spring or other pressures.")

@@ -821,11 +821,22 @@ def _build(
         except ValueError as exc:
             if "effective_stiffness" not in str(exc):
                 raise
+            # Eq. (5): k_eff = k + (c1 + c2 Pm + c3 (Pm^2 + P0^2/2))/lmax must be > 0
+            k_eff = float(
+                system.mean_effective_stiffness(
+                    HarmonicPressure(
+                        mean=prv["mean"], amplitude=prv["amplitude"], angular_frequency=1.0
+                    )
+                )
+            )
+            k_min = float(sysv["stiffness"]) - k_eff
             raise CaseError(
                 source,
                 "system.stiffness",
-                "the spring is too soft for this muscle and pressure: "
-                + str(exc).split(": ", 1)[-1].rstrip("."),
+                "the spring is too soft for this muscle and pressure: the stiffness k "
+                f"must exceed {k_min / 1e3:.4g} N/mm "
+                "(k + (c1 + c2 Pm + c3 (Pm^2 + P0^2/2))/lmax > 0). "
+                "Use a stiffer spring or other pressures.",
             ) from None
         osc = NondimensionalOscillator.from_system(system, pressure, eps=sysv["eps"])
     for w in record:
