@@ -184,13 +184,6 @@ KNOWN_INCOMPLETE = frozenset(
         "pamdyn.paper.TransientDefinition",
         "pamdyn.paper.definition_grid",
         "pamdyn.paper.paper_definition",
-        "pamdyn.report.Bullets",
-        "pamdyn.report.Heading",
-        "pamdyn.report.Image",
-        "pamdyn.report.Paragraph",
-        "pamdyn.report.Table",
-        "pamdyn.report.render_html",
-        "pamdyn.report.render_markdown",
     }
 )
 

@@ -50,7 +50,17 @@ __all__ = [
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class Heading:
-    """A section heading (level 1-4)."""
+    """A section heading (level 1-4).
+
+    Parameters
+    ----------
+    text : str
+        The heading text; ``code`` spans in backticks are kept.
+    level : int, default 2
+        Heading level: 1 for the page title, 2 for a section, 3-4 below it.  Written as
+        that many ``#`` in Markdown and as ``<h{level}>`` in HTML; not validated, so keep
+        it within 1-6 (the levels HTML and Markdown have).
+    """
 
     text: str
     level: int = 2
@@ -58,21 +68,44 @@ class Heading:
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class Paragraph:
-    """A paragraph of plain text (``code`` spans in backticks are kept)."""
+    """A paragraph of plain text (``code`` spans in backticks are kept).
+
+    Parameters
+    ----------
+    text : str
+        The paragraph, one string.  Written as is in Markdown; HTML-escaped (except that
+        backtick spans become ``<code>``) in HTML.
+    """
 
     text: str
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class Bullets:
-    """A bulleted list."""
+    """A bulleted list.
+
+    Parameters
+    ----------
+    items : tuple of str
+        The list items, in order, one string each (``code`` spans in backticks are kept).
+    """
 
     items: tuple[str, ...]
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class Table:
-    """A table of strings; the header carries the units."""
+    """A table of strings; the header carries the units.
+
+    Parameters
+    ----------
+    header : tuple of str
+        Column headings, each with the unit of its column where it has one (for
+        example ``"A paper (mm)"``).
+    rows : tuple of tuple of str
+        The table body, one tuple of already formatted cells per row, each as long as
+        `header`; a value that could not be computed is written ``n/a``.
+    """
 
     header: tuple[str, ...]
     rows: tuple[tuple[str, ...], ...]
@@ -80,7 +113,21 @@ class Table:
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class Image:
-    """A figure: a file name (for Markdown), its bytes and type (for HTML), a caption."""
+    """A figure: a file name (for Markdown), its bytes and type (for HTML), a caption.
+
+    Parameters
+    ----------
+    filename : str
+        File name of the saved figure, relative to the Markdown file that links it
+        (`render_markdown` only links it; it writes no file).
+    data : bytes
+        The encoded image, embedded as base64 by `render_html`.
+    mime : str
+        The MIME type of `data`, for example ``"image/png"``.
+    caption : str
+        Caption shown under the figure (and used as its alt text); name the units of
+        the plotted quantities in it.
+    """
 
     filename: str
     data: bytes
@@ -93,7 +140,21 @@ Block: TypeAlias = Heading | Paragraph | Bullets | Table | Image
 
 # ------------------------------------------------------------------ renderers
 def render_markdown(blocks: Sequence[Block]) -> str:
-    """Return the blocks as GitHub-flavoured Markdown (figures linked by file name)."""
+    r"""Return the blocks as GitHub-flavoured Markdown (figures linked by file name).
+
+    Parameters
+    ----------
+    blocks : sequence of Heading, Paragraph, Bullets, Table or Image
+        The report, in order.  A ``|`` inside a table body cell is escaped as ``\|``
+        (header cells are not); all other text is written as given.
+
+    Returns
+    -------
+    str
+        The Markdown text: blocks separated by a blank line, ending with a newline.
+        Figures are linked by `Image.filename`; the image files themselves are not
+        written here.
+    """
     out: list[str] = []
     for b in blocks:
         if isinstance(b, Heading):
@@ -131,7 +192,22 @@ code{background:#f5f5f5;padding:0 3px}
 
 
 def render_html(blocks: Sequence[Block], *, title: str) -> str:
-    """Return the blocks as one self-contained HTML page (figures embedded as base64)."""
+    """Return the blocks as one self-contained HTML page (figures embedded as base64).
+
+    Parameters
+    ----------
+    blocks : sequence of Heading, Paragraph, Bullets, Table or Image
+        The report, in order.  Text is HTML-escaped; backtick spans become ``<code>``.
+    title : str
+        The page title (the HTML ``<title>``; not repeated in the body, so start
+        `blocks` with a level-1 `Heading`).
+
+    Returns
+    -------
+    str
+        A complete HTML5 document with its stylesheet inline and every `Image`
+        embedded as a ``data:`` URI, so it needs no other file.
+    """
     body: list[str] = []
     for b in blocks:
         if isinstance(b, Heading):
