@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import warnings
+from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -194,3 +195,12 @@ def test_second_order_bounds_agree_with_pamdyn_floquet(
     osc = NondimensionalOscillator(eps=eps, mu=mu, p1=p1, p2=p2, f1=0.0, f2=0.0, Omega=W)
     result = floquet.floquet_analysis(osc)
     assert np.asarray(result.stable).tolist() == [True, False, False, True]
+
+
+@pytest.mark.parametrize("entry", [transition_frequencies, transition_curves])
+def test_validity_warning_points_at_the_callers_line(entry: Callable[..., object]) -> None:
+    """The warning is attributed to this file (the user's call), not to pamdyn or pytest."""
+    osc = oscillator(0.1, 0.0, 1.2, 0.01, "simple")
+    with pytest.warns(ModelValidityWarning, match="not reliable") as record:
+        entry(osc, "simple", 1)
+    assert record[0].filename == __file__

@@ -59,7 +59,14 @@ def _bounds(
     return np.asarray(n * np.sqrt(lo)), np.asarray(n * np.sqrt(hi))
 
 
-def _warn(oscillator: NondimensionalOscillator, resonance: str, order: int) -> None:
+def _warn(
+    oscillator: NondimensionalOscillator, resonance: str, order: int, stacklevel: int
+) -> None:
+    """Issue the validity warnings; `stacklevel` counts from the public entry point's caller.
+
+    ``stacklevel=1`` would point at this function, so the public function calling `_warn`
+    directly passes 3 (this function, itself, its caller).
+    """
     msgs = [m for m in validity_messages(oscillator, resonance) if "DETUNING" not in m]
     if resonance == "simple" and order == 1:
         e = np.asarray(oscillator.eps)
@@ -72,7 +79,7 @@ def _warn(oscillator: NondimensionalOscillator, resonance: str, order: int) -> N
                 "are not reliable; pass order=2."
             )
     for m in msgs:
-        warnings.warn(m, ModelValidityWarning, stacklevel=4)
+        warnings.warn(m, ModelValidityWarning, stacklevel=stacklevel)
 
 
 def transition_frequencies(
@@ -122,7 +129,7 @@ def transition_frequencies(
     """
     check_resonance(resonance)
     check_order(order)
-    _warn(oscillator, resonance, order)
+    _warn(oscillator, resonance, order, stacklevel=3)  # points at the caller
     return _bounds(oscillator, resonance, order)
 
 
@@ -197,7 +204,10 @@ def transition_curves(
     ModelValidityWarning
         As `transition_frequencies`.
     """
-    lo, hi = transition_frequencies(oscillator, resonance, order)
+    check_resonance(resonance)
+    check_order(order)
+    _warn(oscillator, resonance, order, stacklevel=3)  # points at the caller
+    lo, hi = _bounds(oscillator, resonance, order)
     return TransitionCurves(
         Omega_lower=lo, Omega_upper=hi, resonance=resonance, order=order, oscillator=oscillator
     )
