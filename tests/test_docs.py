@@ -144,12 +144,15 @@ def _class_problems(cls: type) -> list[str]:
 
 def _constant_documented(modname: str, name: str) -> bool:
     # A constant cannot carry a docstring: look for "#:" before its assignment, or a
-    # string literal right after it, in the module that assigns it.
+    # string literal right after it, in the module that assigns it.  A constant that the
+    # module re-exports from a private module (``from pamdyn._x import NAME as NAME``) is
+    # documented by a "#:" comment before that import line.
     candidates = [importlib.import_module(modname)]
     for info in pkgutil.walk_packages(pamdyn.__path__, prefix="pamdyn."):
         if info.name.startswith(modname + "."):
             candidates.append(importlib.import_module(info.name))
-    pattern = re.compile(rf"^{re.escape(name)}\s*(:[^=]*)?=", re.M)
+    n = re.escape(name)
+    pattern = re.compile(rf"^{n}\s*(:[^=]*)?=|^from [\w.]+ import {n} as {n}$", re.M)
     for mod in candidates:
         try:
             src = inspect.getsource(mod)
@@ -173,17 +176,6 @@ KNOWN_INCOMPLETE = frozenset(
     {
         "pamdyn.cli.app",
         "pamdyn.cli.main",
-        "pamdyn.paper.Erratum",
-        "pamdyn.paper.FigureSpec",
-        "pamdyn.paper.LONG_RUN_WINDOW",
-        "pamdyn.paper.MEASURE_KEYS",
-        "pamdyn.paper.PaperCase",
-        "pamdyn.paper.PaperData",
-        "pamdyn.paper.RESONANCES",
-        "pamdyn.paper.Table1",
-        "pamdyn.paper.TransientDefinition",
-        "pamdyn.paper.definition_grid",
-        "pamdyn.paper.paper_definition",
     }
 )
 

@@ -47,6 +47,10 @@ from numpy.typing import NDArray
 from pamdyn import _validate
 from pamdyn._validate import ModelValidityWarning
 from pamdyn.mms import _common as _mms_common
+
+#: The two resonances of Table 2 of [1]_, ``("simple", "principal")``: simple
+#: (Ω = 1 + εσ, Eqs. 9-11) and principal parametric (Ω = 2 + εσ, Eqs. 12-14); the
+#: same names as the multiple-scales analysis, whose tuple this is.
 from pamdyn.mms._common import RESONANCES as RESONANCES
 from pamdyn.mms._common import Resonance as Resonance
 from pamdyn.oscillator import NondimensionalOscillator
@@ -109,6 +113,8 @@ MEASURES: dict[str, str] = {
     "mean-minus-min": "time average - min over [0, T]",
     "max-deviation": "max |x - eps f1| over [0, T]",
 }
+#: The keys of `MEASURES` (the allowed values of `TransientDefinition.measure`), in the
+#: order of the `Measure` type; the default measures of `definition_grid`.
 MEASURE_KEYS: tuple[Measure, ...] = typing.get_args(Measure)
 #: Short column labels of the measures: ``{T}`` stands for the window end in tau.
 _MEASURE_LABELS: dict[str, str] = {
@@ -178,7 +184,24 @@ class Table1:
         raise KeyError(f"Table 1 has no parameter {name!r}; it has {names}.")
 
     def si(self, name: str) -> float:
-        """Return the SI value of parameter `name` (see `Table1Entry.si`)."""
+        """Return the SI value of parameter `name` (see `Table1Entry.si`).
+
+        Parameters
+        ----------
+        name : str
+            pamdyn's name of the parameter (`Table1Entry.name`, e.g. ``"mass"``).
+
+        Returns
+        -------
+        float
+            The value in the parameter's `Table1Entry.si_unit` (e.g. kg for
+            ``"mass"``, N/Pa for ``"c2"``; a pure number for ``"mu"``, ``"eps"``).
+
+        Raises
+        ------
+        KeyError
+            If Table 1 has no parameter `name` (the message lists the names it has).
+        """
         return self[name].si
 
 
@@ -221,12 +244,45 @@ class PaperCase:
         object.__setattr__(self, "mu", float(_validate.nonnegative("mu", self.mu)))
 
     def reported_mean(self, resonance: Resonance) -> float:
-        """Return the printed mean in m for `resonance` ("simple" or "principal")."""
+        """Return the printed mean in m for `resonance` ("simple" or "principal").
+
+        Parameters
+        ----------
+        resonance : {"simple", "principal"}
+            Which columns of Table 2: simple (Ω = 1) or principal parametric (Ω = 2).
+
+        Returns
+        -------
+        float
+            `simple_mean` or `principal_mean`: the mean position in m, as printed.
+
+        Raises
+        ------
+        ValueError
+            If `resonance` is not ``"simple"`` or ``"principal"``.
+        """
         _mms_common.check_resonance(resonance)
         return self.simple_mean if resonance == "simple" else self.principal_mean
 
     def reported_amplitude(self, resonance: Resonance) -> float:
-        """Return the printed amplitude in m for `resonance` ("simple" or "principal")."""
+        """Return the printed amplitude in m for `resonance` ("simple" or "principal").
+
+        Parameters
+        ----------
+        resonance : {"simple", "principal"}
+            Which columns of Table 2: simple (Ω = 1) or principal parametric (Ω = 2).
+
+        Returns
+        -------
+        float
+            `simple_amplitude` or `principal_amplitude`: the amplitude in m, as
+            printed (a transient measure; see `TransientDefinition`).
+
+        Raises
+        ------
+        ValueError
+            If `resonance` is not ``"simple"`` or ``"principal"``.
+        """
         _mms_common.check_resonance(resonance)
         return self.simple_amplitude if resonance == "simple" else self.principal_amplitude
 
@@ -236,7 +292,14 @@ class PaperCase:
         return self.Pm - self.P0 < 0.0
 
     def label(self) -> str:
-        """Return a one-line description with units (for tables and captions)."""
+        """Return a one-line description with units (for tables and captions).
+
+        Returns
+        -------
+        str
+            The case number and its parameters, k in N/mm, P0 and Pm in kPa and μ,
+            e.g. ``"case 1: k = 12 N/mm, P0 = 7 kPa, Pm = 30 kPa, mu = 0.02"``.
+        """
         return (
             f"case {self.number}: k = {self.stiffness / 1e3:g} N/mm, P0 = {self.P0 / 1e3:g} kPa, "
             f"Pm = {self.Pm / 1e3:g} kPa, mu = {self.mu:g}"
@@ -245,7 +308,23 @@ class PaperCase:
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class FigureSpec:
-    """A figure of [1]_ that pamdyn redraws: its caption and the cases it shows."""
+    """A figure of [1]_ that pamdyn redraws: its caption and the cases it shows.
+
+    Parameters
+    ----------
+    key : str
+        Name of the figure in the data file: ``"fig3"`` (Fig. 3, simple resonance)
+        or ``"fig4"`` (Fig. 4, principal parametric resonance).
+    title : str
+        The figure's caption as printed, e.g. ``"Figure 3. Time response and phase
+        portrait at simple resonance"``.
+    cases : tuple of int
+        The Table 2 cases (`PaperCase.number`) whose responses the figure shows, in
+        panel order.
+    panels : str
+        The caption's description of the panels with their parameters as printed
+        (k in kN/m, P0 and Pm in kPa).
+    """
 
     key: str
     title: str
@@ -255,7 +334,18 @@ class FigureSpec:
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class Erratum:
-    """A departure from [1]_, in one sentence (the full evidence is in ``docs/errata.md``)."""
+    """A departure from [1]_, in one sentence (the full evidence is in ``docs/errata.md``).
+
+    Parameters
+    ----------
+    id : str
+        The entry's identifier in ``docs/errata.md`` (``"E1"``, ``"M9"``, ``"F3"``...).
+    where : str
+        Where in [1]_ the departure is: the table, equation or section, e.g.
+        ``"Table 1, mass"`` or ``"Eq. (6), f1 and f2"``.
+    summary : str
+        What is wrong and what pamdyn uses instead, in one sentence, with units.
+    """
 
     id: str
     where: str
@@ -264,7 +354,26 @@ class Erratum:
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class PaperData:
-    """Everything pamdyn takes from [1]_: Table 1, Table 2, Figs. 3-4, errata summary."""
+    """Everything pamdyn takes from [1]_: Table 1, Table 2, Figs. 3-4, errata summary.
+
+    Built by `load_paper` from the package data file ``data/paper.toml``.
+
+    Parameters
+    ----------
+    authors : str
+        The paper's authors, as printed.
+    title : str
+        The paper's title.
+    table1 : Table1
+        Table 1: the parameters of the system of Fig. 2, printed and in SI units.
+    cases : tuple of PaperCase
+        The rows of Table 2 (cases 1-5, in order): parameters in SI units, printed
+        means and amplitudes in m.
+    figures : tuple of FigureSpec
+        Figs. 3 and 4, in order (the order of `RESONANCES`).
+    errata : tuple of Erratum
+        The selection of ``docs/errata.md`` that the reproduction report prints.
+    """
 
     authors: str
     title: str
@@ -274,7 +383,23 @@ class PaperData:
     errata: tuple[Erratum, ...]
 
     def case(self, number: int) -> PaperCase:
-        """Return case `number` of Table 2."""
+        """Return case `number` of Table 2.
+
+        Parameters
+        ----------
+        number : int
+            The case number as printed in Table 2 (`PaperCase.number`, 1-5).
+
+        Returns
+        -------
+        PaperCase
+            That row of Table 2.
+
+        Raises
+        ------
+        ValueError
+            If there is no case `number` (the message lists the case numbers).
+        """
         for c in self.cases:
             if c.number == number:
                 return c
@@ -485,9 +610,11 @@ class TransientDefinition:
         (Eq. 7 without the terms :math:`-\varepsilon^2 f_1(p_1\sin\Omega\tau +
         p_2\cos 2\Omega\tau)`).
     sigma : float
-        Detuning σ of :math:`\Omega = \Omega_{nom} + \varepsilon\sigma`.
+        Detuning σ of :math:`\Omega = \Omega_{nom} + \varepsilon\sigma`
+        (nondimensional; :math:`\Omega_{nom}` from `NOMINAL_OMEGA`).
     window_end : float
-        End T of the measured stretch of the response, in τ (> 0).
+        End T of the measured stretch of the response, in units of the
+        nondimensional time :math:`\tau = \omega_0 t` (> 0).
     measure : str
         A key of `MEASURES`.
     """
@@ -528,7 +655,15 @@ class TransientDefinition:
         return _MEASURE_LABELS[self.measure].format(T=f"{self.window_end:g}")
 
     def describe(self) -> str:
-        """Return the definition in words."""
+        """Return the definition in words.
+
+        Returns
+        -------
+        str
+            One line naming every choice: the equation (Eq. 7 or its uncoupled
+            form), the damping term, the sign of f2 if flipped, σ, the initial state
+            and the amplitude measure with its window end T (in τ).
+        """
         start = (
             "at rest at the mean position eps*f1"
             if self.initial == "equilibrium"
@@ -567,7 +702,25 @@ PRINCIPAL_DEFINITION = TransientDefinition(
 
 
 def paper_definition(resonance: Resonance) -> TransientDefinition:
-    """Return `SIMPLE_DEFINITION` or `PRINCIPAL_DEFINITION`."""
+    """Return `SIMPLE_DEFINITION` or `PRINCIPAL_DEFINITION`.
+
+    Parameters
+    ----------
+    resonance : {"simple", "principal"}
+        Which columns of Table 2 of [1]_: simple (Ω = 1) or principal parametric
+        (Ω = 2) resonance.
+
+    Returns
+    -------
+    TransientDefinition
+        The reading of those columns that reproduces Table 2 best (see
+        ``docs/reproduction.md``).
+
+    Raises
+    ------
+    ValueError
+        If `resonance` is not ``"simple"`` or ``"principal"``.
+    """
     _mms_common.check_resonance(resonance)
     return SIMPLE_DEFINITION if resonance == "simple" else PRINCIPAL_DEFINITION
 
@@ -737,6 +890,35 @@ def definition_grid(
 
     The defaults are the grid of ``scripts/investigate_table2.py`` (without
     detuning; the script adds σ = ±0.5, ±1).
+
+    Parameters
+    ----------
+    initials : tuple of {"equilibrium", "rest"}, default both
+        Initial states (`TransientDefinition.initial`).
+    dampings : tuple of {"2*eps*mu", "2*mu"}, default both
+        Damping terms (`TransientDefinition.damping`).
+    f2_signs : tuple of {"derived", "flipped"}, default both
+        Signs of :math:`f_2` (`TransientDefinition.f2_sign`).
+    forcings : tuple of {"eq7", "uncoupled"}, default both
+        Forms of the equation (`TransientDefinition.forcing`).
+    sigmas : tuple of float, default (0.0,)
+        Detunings σ (nondimensional).
+    window_ends : tuple of float, default 2, 2.25, ..., 60
+        Window ends T in τ (233 values, step 0.25).
+    measures : tuple of str, default `MEASURE_KEYS`
+        Amplitude measures, keys of `MEASURES`.
+
+    Returns
+    -------
+    tuple of TransientDefinition
+        One reading per combination, the product of the tuple lengths in all
+        (see `search_size`), ordered with `initials` outermost and `measures`
+        innermost.
+
+    Raises
+    ------
+    ValueError
+        If a value is not one `TransientDefinition` accepts.
     """
     return tuple(
         TransientDefinition(
@@ -1022,8 +1204,13 @@ def swing_turnaround(
 
 
 # ================================================================ the full study
-#: Options of the long direct integration of `reproduce_table2`.
+#: Options of the long direct integration of `reproduce_table2`: its length in
+#: excitation periods (:math:`2\pi/\Omega` each, in τ), started at the static
+#: equilibrium.
 LONG_RUN_PERIODS = 200
+#: The number of excitation periods at the end of the long run over which
+#: `reproduce_table2` takes the long-run mean and half-range amplitude (both in m); the
+#: growth ratio divides that amplitude by the one over the window just before.
 LONG_RUN_WINDOW = 10
 _LONG_RUN_RTOL = 1e-8
 _LONG_RUN_ATOL = 1e-9  # m: the swings are >= 0.3 mm
