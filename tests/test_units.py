@@ -151,3 +151,29 @@ def test_pint_loads_only_when_a_unit_is_parsed():
 )
 def test_convert_between_angular_and_cycle_frequencies(value, src, dst, expected):
     assert units.convert(value, src, dst) == pytest.approx(expected, rel=1e-12)
+
+
+def test_unknown_dimension_raises_unit_error_naming_it():
+    with pytest.raises(units.UnitError, match="unknown dimension 'stifness'; known: 'mass'"):
+        units.dimension("stifness")
+
+
+@pytest.mark.parametrize(
+    ("src", "dst", "match"),
+    [
+        ("abc", "m", "from_unit: got 'abc': unknown unit 'abc'$"),
+        ("m", "bananas", "to_unit: got 'bananas': unknown unit 'banana"),
+        ("m", "**", "to_unit: got '\\*\\*', which is not a unit"),
+        ("m", "kg", "cannot convert 'm' \\(a length\\) to 'kg' \\(a mass\\)"),
+        ("Hz", "m", "cannot convert 'Hz' .* to 'm' \\(a length\\)"),
+    ],
+)
+def test_convert_raises_unit_error_naming_the_units(src, dst, match):
+    with pytest.raises(units.UnitError, match=match):
+        units.convert(1.0, src, dst)
+
+
+def test_unknown_unit_message_shows_the_name_not_a_tuple():
+    with pytest.raises(units.UnitError) as info:
+        units.parse_quantity("12 abc", "stiffness")
+    assert str(info.value) == "got '12 abc': unknown unit 'abc'"

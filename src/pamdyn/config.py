@@ -528,7 +528,7 @@ def _suggest(word: str, options: Sequence[str]) -> str:
 def _si_unit(dimension: str) -> str:
     try:
         return units.dimension(dimension).si
-    except KeyError:
+    except units.UnitError:
         return ""
 
 

@@ -102,15 +102,19 @@ def dimension(name: str) -> Dimension:
 
     Raises
     ------
-    KeyError
-        If `name` is not a known dimension.
+    UnitError
+        If `name` is not a known dimension; the message lists the known ones.
 
     Examples
     --------
     >>> dimension("stiffness").si
     'N/m'
     """
-    return _DIMENSIONS[name]
+    try:
+        return _DIMENSIONS[name]
+    except (KeyError, TypeError):
+        known = ", ".join(repr(k) for k in _DIMENSIONS)
+        raise UnitError(f"unknown dimension {name!r}; known: {known}") from None
 
 
 @lru_cache(maxsize=1)
@@ -133,7 +137,7 @@ def _quantity(text: str) -> Any:
     try:
         q: Any = ureg.Quantity(stripped)
     except pint.UndefinedUnitError as exc:
-        raise UnitError(f"got {text!r}: unknown unit {exc.unit_names!s}") from None
+        raise UnitError(f"got {text!r}: unknown unit {_unit_names(exc)}") from None
     except Exception:  # pint raises assorted parser errors (tokenize, Syntax, Attribute)
         raise UnitError(f"got {text!r}, which is not a number with a unit") from None
     if not isinstance(q, ureg.Quantity):  # a bare number such as "12"
@@ -142,6 +146,14 @@ def _quantity(text: str) -> Any:
     if isinstance(magnitude, bool) or not isinstance(magnitude, int | float):
         raise UnitError(f"got {text!r}, which is not a single number with a unit")
     return q
+
+
+def _unit_names(exc: Any) -> str:
+    """Return the unknown unit names of a pint ``UndefinedUnitError`` as ``'abc'``."""
+    names = exc.unit_names
+    if isinstance(names, str):
+        names = (names,)
+    return ", ".join(repr(str(n)) for n in names)
 
 
 def _number(value: object) -> float | None:
@@ -302,10 +314,9 @@ def convert(value: float, from_unit: str, to_unit: str) -> float:
 
     Raises
     ------
-    pint.errors.UndefinedUnitError
-        If either unit is unknown to pint.
-    pint.errors.DimensionalityError
-        If the two units have different dimensions.
+    UnitError
+        If either unit is unknown to pint or cannot be parsed, or if the two units
+        have different dimensions; the message names the units.
 
     Examples
     --------
@@ -314,9 +325,19 @@ def convert(value: float, from_unit: str, to_unit: str) -> float:
     >>> round(convert(40.0, "rad/s", "Hz"), 4)
     6.3662
     """
+    import pint
+
     ureg = _registry()
-    q = ureg.Quantity(float(value), from_unit)
-    target = ureg.Unit(to_unit)
+    units_: dict[str, Any] = {}
+    for role, text in (("from_unit", from_unit), ("to_unit", to_unit)):
+        try:
+            units_[role] = ureg.Unit(text)
+        except pint.UndefinedUnitError as exc:
+            raise UnitError(f"{role}: got {text!r}: unknown unit {_unit_names(exc)}") from None
+        except Exception:  # pint raises assorted parser errors (tokenize, Syntax, Attribute)
+            raise UnitError(f"{role}: got {text!r}, which is not a unit") from None
+    q = ureg.Quantity(float(value), units_["from_unit"])
+    target = units_["to_unit"]
     if q.check("1/[time]") and ureg.Quantity(1.0, target).check("1/[time]"):
         angular = (
             q.to("rad/s").magnitude if _has_angle(q.units) else 2 * math.pi * q.to("Hz").magnitude
@@ -324,7 +345,13 @@ def convert(value: float, from_unit: str, to_unit: str) -> float:
         if _has_angle(target):
             return float(ureg.Quantity(angular, "rad/s").to(target).magnitude)
         return float(ureg.Quantity(angular / (2 * math.pi), "Hz").to(target).magnitude)
-    return float(q.to(target).magnitude)
+    try:
+        return float(q.to(target).magnitude)
+    except pint.DimensionalityError:
+        raise UnitError(
+            f"cannot convert {from_unit!r} ({_name_of(q)}) to {to_unit!r} "
+            f"({_name_of(ureg.Quantity(1.0, target))}): different dimensions"
+        ) from None
 
 
 def format_quantity(value: float, unit: str, *, si: str | None = None, digits: int = 4) -> str:
