@@ -171,13 +171,9 @@ def _constant_documented(modname: str, name: str) -> bool:
 #: Public names whose docstrings were incomplete when this test was written (reported to
 #: the owners). Each is an xfail(strict=True): completing the docstring makes the test
 #: XPASS, which fails, so the name must then be removed from this set. New names are
-#: checked strictly.
-KNOWN_INCOMPLETE = frozenset(
-    {
-        "pamdyn.cli.app",
-        "pamdyn.cli.main",
-    }
-)
+#: checked strictly.  Empty now: every public name is complete; add a name here only
+#: with a note to its owner.
+KNOWN_INCOMPLETE: frozenset[str] = frozenset()
 
 
 def _param(module: str, name: str):

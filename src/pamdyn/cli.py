@@ -33,6 +33,9 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["app", "main"]
 
+#: The ``pamdyn`` Typer application: the commands ``case init``, ``case show``,
+#: ``simulate``, ``steady``, ``response``, ``stability``, ``sweep``, ``fit`` and
+#: ``reproduce``.  Call it through `main`, or test it with ``typer.testing.CliRunner``.
 app = typer.Typer(
     name="pamdyn",
     help=(
@@ -1807,5 +1810,18 @@ def reproduce(
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Run the ``pamdyn`` command line (the console-script entry point)."""
+    """Run the ``pamdyn`` command line (the console-script entry point).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after the program name, e.g. ``["simulate", "case.toml"]``;
+        None (the default) reads them from ``sys.argv[1:]``.
+
+    Raises
+    ------
+    SystemExit
+        Always, when the command finishes: code 0 on success, 2 on bad input (case
+        file, override or option), 1 if the analysis or writing its results fails.
+    """
     app(args=argv, prog_name="pamdyn")
