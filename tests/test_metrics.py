@@ -150,3 +150,19 @@ def test_response_measures_of_a_forced_linear_oscillator():
     assert m.amplitude_mm == pytest.approx(1e3 * amp, rel=1e-8)
     tau_window = response_measures(r, window=Window(last=5 * 2 * np.pi / W, unit="tau"))
     assert tau_window.amplitude == pytest.approx(amp, rel=1e-8)
+
+
+@pytest.mark.parametrize(
+    ("window", "expected"),
+    [
+        (Window.last_periods(1), "the last 1 excitation period"),
+        (Window.last_periods(2), "the last 2 excitation periods"),
+        (Window.last_periods(0.5), "the last 0.5 excitation periods"),
+        (Window(start=1.0, stop=3.0), "from 1 excitation period to 3 excitation periods"),
+        (Window(start=0.0, stop=1.0), "from 0 excitation periods to 1 excitation period"),
+        (Window(last=1.0, unit="s"), "the last 1 s"),
+    ],
+)
+def test_describe_uses_the_singular_for_one_period(window, expected):
+    # English grammar: "1 excitation period", "0.5/2 excitation periods"
+    assert window.describe() == expected

@@ -162,14 +162,20 @@ class Window:
             E.g. ``"the last 20 excitation periods"``, ``"from 0.5 s to 2 s"`` or
             ``"the whole response"``.
         """
-        word = _UNIT_WORDS[self.unit]
         if self.last is not None:
-            return f"the last {self.last:g} {word}"
+            return f"the last {self._amount(self.last)}"
         if self.start is None and self.stop is None:
             return "the whole response"
-        lo = "the start" if self.start is None else f"{self.start:g} {word}"
-        hi = "the end" if self.stop is None else f"{self.stop:g} {word}"
+        lo = "the start" if self.start is None else self._amount(self.start)
+        hi = "the end" if self.stop is None else self._amount(self.stop)
         return f"from {lo} to {hi}"
+
+    def _amount(self, value: float) -> str:
+        """Return ``"1 excitation period"``, ``"20 excitation periods"``, ``"0.5 s"``."""
+        word = _UNIT_WORDS[self.unit]
+        if self.unit == "periods" and value == 1:
+            word = "excitation period"
+        return f"{value:g} {word}"
 
     def bounds(
         self, t_end: ArrayLike, period: ArrayLike = np.nan
