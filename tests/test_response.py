@@ -8,7 +8,7 @@ import pytest
 
 from pamdyn import ModelValidityWarning, NondimensionalOscillator, PAMSystem
 from pamdyn.floquet import floquet_analysis
-from pamdyn.response import MMSResponseCurve, frequency_grid, frequency_response
+from pamdyn.response import MMSBand, MMSResponseCurve, frequency_grid, frequency_response
 from pamdyn.steady import periodic_steady_state
 
 mpl.use("Agg")
@@ -187,3 +187,35 @@ def test_frequencies_in_hz_and_export():
     np.testing.assert_array_equal(ds["mean"].values, fr.mean_mm)
     with pytest.raises(ValueError, match="at most one"):
         frequency_response(frequency_hz=f, frequency_ratio=[1.0])
+
+
+_BAND = {
+    "label": "MMS tongue, principal, order 1",
+    "resonance": "principal",
+    "order": 1,
+    "lower_hz": 12.6,
+    "upper_hz": 12.8,
+}
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "match"),
+    [
+        ("resonance", "double", "`resonance` must be one of 'simple', 'principal'; got 'double'"),
+        ("order", 3, "`order` must be one of 1, 2; got 3"),
+        ("order", True, "`order` must be one of 1, 2; got True"),
+        ("lower_hz", float("nan"), "`lower_hz` must be a finite number Hz; got nan"),
+        ("upper_hz", float("inf"), "`upper_hz` must be a finite number Hz; got inf"),
+        ("lower_hz", -1.0, "`lower_hz` must be >= 0 Hz; got -1"),
+        ("lower_hz", 13.0, "`lower_hz` must be <= `upper_hz` \\(12.8 Hz\\); got 13.0 Hz"),
+    ],
+)
+def test_mms_band_validates_itself(field, value, match):
+    with pytest.raises(ValueError, match=match):
+        MMSBand(**{**_BAND, field: value})
+
+
+def test_mms_band_accepts_a_valid_band_and_stores_floats():
+    band = MMSBand(**{**_BAND, "lower_hz": np.float64(12.6), "upper_hz": 12.6})
+    assert band.lower_hz == band.upper_hz == 12.6
+    assert type(band.lower_hz) is float

@@ -93,8 +93,7 @@ class MMSBand:
 
     One tongue of `pamdyn.mms.transition_frequencies` (Eqs. 9-13 at first order,
     the Hill expansion at second order), converted to Hz with the system's
-    :math:`\omega_0`, for overlay on a `FrequencyResponse`.  The record is not
-    validated: `FrequencyResponse` builds it only from finite bounds.
+    :math:`\omega_0`, for overlay on a `FrequencyResponse`.
 
     Attributes
     ----------
@@ -106,6 +105,12 @@ class MMSBand:
         First-order multiple scales or the second-order Hill expansion.
     lower_hz, upper_hz : float
         Lower and upper transition frequency :math:`\Omega\omega_0/2\pi` in Hz.
+
+    Raises
+    ------
+    ValueError
+        If `resonance` is not ``"simple"`` or ``"principal"``, `order` is not 1
+        or 2, a bound is not a finite number >= 0 Hz, or ``lower_hz > upper_hz``.
     """
 
     label: str
@@ -113,6 +118,19 @@ class MMSBand:
     order: int
     lower_hz: float
     upper_hz: float
+
+    def __post_init__(self) -> None:
+        _validate.choice("resonance", self.resonance, ("simple", "principal"))
+        if isinstance(self.order, bool) or self.order not in (1, 2):
+            raise ValueError(f"`order` must be one of 1, 2; got {self.order!r}.")
+        for name in ("lower_hz", "upper_hz"):
+            value = float(_validate.nonnegative(name, getattr(self, name), "Hz"))
+            object.__setattr__(self, name, value)
+        if self.lower_hz > self.upper_hz:
+            raise ValueError(
+                f"`lower_hz` must be <= `upper_hz` ({self.upper_hz!r} Hz); "
+                f"got {self.lower_hz!r} Hz."
+            )
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
