@@ -192,3 +192,27 @@ def test_toml_points_and_sample_designs():
     assert isinstance(smp.design, Sample)
     assert smp.design.ranges == {"P0": (1e3, 1e4)}
     assert smp.outputs == ("static_offset",)
+
+
+_DESIGNS = {
+    "grid": lambda: Grid(axes={"Pm": [20e3, 30e3], "P0": [5e3, 6e3]}),
+    "points": lambda: PointList(points={"Pm": [20e3, 30e3, 40e3, 50e3]}),
+    "sample": lambda: Sample(ranges={"Pm": (20e3, 40e3)}, n=4, method="latin_hypercube"),
+}
+
+
+@pytest.mark.parametrize("design", list(_DESIGNS))
+@pytest.mark.parametrize(("start", "stop"), [(0, 5), (3, 6), (-1, 2), (3, 2)])
+def test_values_outside_the_design_raise_for_every_design(design, start, stop):
+    # every design has 4 points; none may cut a range short as a slice would
+    d = _DESIGNS[design]()
+    assert d.n_points == 4
+    with pytest.raises(ValueError, match=r"0 <= start <= stop <= n_points \(4\)"):
+        d.values(start, stop)
+
+
+@pytest.mark.parametrize("design", list(_DESIGNS))
+def test_values_of_the_whole_design_and_an_empty_range(design):
+    d = _DESIGNS[design]()
+    assert all(v.shape == (4,) for v in d.values(0, 4).values())
+    assert all(v.shape == (0,) for v in d.values(4, 4).values())

@@ -339,14 +339,19 @@ class Grid:
         Parameters
         ----------
         start, stop : int
-            Flat point numbers, ``0 <= start <= stop <= n_points``; a point beyond the grid raises
-            `ValueError` (from `numpy.unravel_index`).
+            Flat point numbers, ``0 <= start <= stop <= n_points``.
 
         Returns
         -------
         dict of str to ndarray
             Parameter name -> values of shape ``(stop - start,)`` in SI units.
+
+        Raises
+        ------
+        ValueError
+            If the range is not within ``0 .. n_points``, or ``start > stop``.
         """
+        _check_point_range(start, stop, self.n_points)
         idx = np.unravel_index(np.arange(start, stop), self.shape)
         return {
             name: np.asarray(np.asarray(axis)[i])
@@ -362,6 +367,22 @@ class Grid:
             ``{"grid": {name: [values, ...]}}``, which `SweepSpec.from_dict` reads back.
         """
         return {"grid": {k: np.asarray(v).tolist() for k, v in self.axes.items()}}
+
+
+def _check_point_range(start: int, stop: int, n_points: int) -> None:
+    """Raise ValueError unless ``0 <= start <= stop <= n_points`` (whole numbers)."""
+    ok = (
+        isinstance(start, int | np.integer)
+        and isinstance(stop, int | np.integer)
+        and not isinstance(start, bool)
+        and not isinstance(stop, bool)
+        and 0 <= start <= stop <= n_points
+    )
+    if not ok:
+        raise ValueError(
+            f"point numbers must satisfy 0 <= start <= stop <= n_points ({n_points}); "
+            f"got start={start!r}, stop={stop!r}."
+        )
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -410,14 +431,20 @@ class PointList:
         Parameters
         ----------
         start, stop : int
-            Flat point numbers, ``0 <= start <= stop <= n_points`` (not checked: a range beyond the
-            list is cut short, as a slice is).
+            Flat point numbers, ``0 <= start <= stop <= n_points``.
 
         Returns
         -------
         dict of str to ndarray
             Parameter name -> values of shape ``(stop - start,)`` in SI units.
+
+        Raises
+        ------
+        ValueError
+            If the range is not within ``0 .. n_points``, or ``start > stop`` (as for
+            `Grid.values`; a range beyond the list is not cut short).
         """
+        _check_point_range(start, stop, self.n_points)
         return {name: np.asarray(v)[start:stop] for name, v in self.points.items()}
 
     def to_dict(self) -> dict[str, Any]:
@@ -542,14 +569,20 @@ class Sample:
         Parameters
         ----------
         start, stop : int
-            Flat point numbers, ``0 <= start <= stop <= n_points`` (not checked, as for
-            `PointList.values`).
+            Flat point numbers, ``0 <= start <= stop <= n_points``.
 
         Returns
         -------
         dict of str to ndarray
             Parameter name -> values of shape ``(stop - start,)`` in SI units.
+
+        Raises
+        ------
+        ValueError
+            If the range is not within ``0 .. n_points``, or ``start > stop`` (as for
+            `Grid.values`).
         """
+        _check_point_range(start, stop, self.n_points)
         return self.points.values(start, stop)
 
     def to_dict(self) -> dict[str, Any]:
