@@ -216,3 +216,11 @@ def test_values_of_the_whole_design_and_an_empty_range(design):
     d = _DESIGNS[design]()
     assert all(v.shape == (4,) for v in d.values(0, 4).values())
     assert all(v.shape == (0,) for v in d.values(4, 4).values())
+
+
+def test_the_title_does_not_change_the_fingerprint():
+    # a title is a label: it does not change any result, so it must not block a resume
+    plain = SweepSpec(design=Grid(axes={"Pm": [2e4, 3e4]}))
+    titled = SweepSpec(design=Grid(axes={"Pm": [2e4, 3e4]}), title="a title")
+    assert titled.fingerprint() == plain.fingerprint()
+    assert titled.to_dict()["title"] == "a title"

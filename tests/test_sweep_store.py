@@ -262,3 +262,22 @@ def test_formats_chunks_netcdf3_final_netcdf4_and_wide_integers_survive(tmp_path
     plain = run_sweep(_spec(), tmp_path / "b.nc")
     assert plain.sizes["stiffness"] == 3
     assert SweepStore(tmp_path / "b.nc").chunk_path(0).read_bytes()[:3] == b"CDF"  # fast
+
+
+def test_combine_refuses_chunks_of_another_spec(tmp_path):
+    run_sweep(_spec(), tmp_path / "a.nc")
+    # same number of points and chunks, other stiffness values: its results are not these
+    other = SweepSpec(design=Grid(axes={"stiffness": [9e3, 12e3, 15e3]}), chunk_size=2)
+    with pytest.raises(ValueError, match="different spec"):
+        SweepStore(tmp_path / "a.nc").combine(other)
+
+
+def test_a_retitled_sweep_resumes_and_carries_its_new_title(tmp_path):
+    first = run_sweep(_spec(), tmp_path / "a.nc")
+    SweepStore(tmp_path / "a.nc").chunk_path(1).unlink()  # as if stopped before chunk 1
+    retitled = SweepSpec(
+        design=Grid(axes={"stiffness": [8e3, 12e3, 16e3]}), chunk_size=2, title="renamed"
+    )
+    again = run_sweep(retitled, tmp_path / "a.nc", resume=True)
+    assert again.attrs["title"] == "renamed"
+    np.testing.assert_array_equal(first["static_offset"].values, again["static_offset"].values)

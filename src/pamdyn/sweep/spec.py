@@ -850,7 +850,11 @@ class SweepSpec:
         -------
         str
             64 hexadecimal digits: the hash of `to_dict` as canonical JSON
-            (sorted keys).  Every field counts, the `title` included.
+            (sorted keys).  Every field that changes the results counts; the
+            `title` does not, so a retitled sweep still resumes (the combined
+            dataset carries the title of the spec it is combined with).
         """
-        text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
+        data = self.to_dict()
+        del data["title"]
+        text = json.dumps(data, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode("utf-8")).hexdigest()

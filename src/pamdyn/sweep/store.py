@@ -554,8 +554,8 @@ class SweepStore:
         Parameters
         ----------
         spec : SweepSpec
-            The spec the chunks were computed for.  It is not compared with the
-            manifest here (see `check_spec`).
+            The spec the chunks were computed for; it must have the manifest's
+            fingerprint (`check_spec`), so chunks of another spec are never combined.
 
         Returns
         -------
@@ -564,10 +564,16 @@ class SweepStore:
 
         Raises
         ------
+        ValueError
+            If `spec` is not the spec the sweep was started with.
+        FileNotFoundError
+            If there is no manifest.
         RuntimeError
             If a chunk is missing.
         """
         import xarray as xr
+
+        self.check_spec(spec)
 
         missing = sorted(set(range(spec.n_chunks)) - self.done_chunks())
         if missing:
