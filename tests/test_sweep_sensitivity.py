@@ -118,3 +118,29 @@ def test_sensitivity_result_to_xarray():
 def test_unknown_variable_is_refused():
     with pytest.raises(ValueError, match="unknown output variable 'swing'"):
         sweep_sensitivity({"Pm": (2e4, 4e4)}, "swing")
+
+
+def test_to_xarray_gives_every_range_its_unit():
+    # d1 is a force (N) and the frequency ratio a pure number: Eq. (2) and Eq. (7)
+    r = sweep_sensitivity(
+        {"d1": (-120.0, -80.0), "frequency_ratio": (0.5, 2.5)},
+        "static_offset",
+        method="morris",
+        n=4,
+    )
+    ds = r.to_xarray()
+    assert list(ds["parameter_units"].values) == ["N", "1"]
+    for bound in ("lower", "upper"):
+        assert ds[bound].attrs["units_coordinate"] == "parameter_units"
+    assert ds["mu_star"].attrs["units"] == "m"
+
+
+@pytest.mark.parametrize(("given", "expected"), [(None, ["1", "1"]), ({"a": "Pa"}, ["Pa", "1"])])
+def test_generic_indices_store_the_units_they_are_given(given, expected):
+    r = morris_indices(
+        lambda p: p["a"] + p["b"],
+        {"a": (0.0, 2.0), "b": (0.0, 1.0)},
+        trajectories=4,
+        parameter_units=given,
+    )
+    assert list(r.to_xarray()["parameter_units"].values) == expected

@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import tempfile
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
@@ -80,6 +80,9 @@ class SensitivityResult:
         Seed of the sample and of the bootstrap.
     conf_level : float
         Confidence level of the ``*_conf`` half-widths.
+    parameter_units : dict of str to str
+        Parameter -> unit of its range (SI, e.g. ``"N/m"``); a parameter not
+        listed is dimensionless (``"1"``), like the default output `units`.
     """
 
     method: Literal["sobol", "morris"]
@@ -91,6 +94,7 @@ class SensitivityResult:
     n_evaluations: int
     seed: int
     conf_level: float
+    parameter_units: Mapping[str, str] = field(default_factory=dict)
 
     def __getitem__(self, name: str) -> dict[str, float]:
         """Return ``{parameter: value}`` of index `name` (e.g. ``result["ST"]``)."""
@@ -117,14 +121,19 @@ class SensitivityResult:
         -------
         xarray.Dataset
             One variable per entry of `indices`, with ``units`` ``"1"`` (Sobol)
-            or the output's `units` (Morris); coordinates ``parameter`` and its
-            range ``lower``, ``upper`` (SI values; each parameter has its own
-            unit, so the coordinates carry no ``units`` attribute); the
+            or the output's `units` (Morris); coordinates ``parameter``, its
+            range ``lower``, ``upper`` (SI values) and ``parameter_units``, the
+            unit of each parameter's range (a per-parameter unit cannot be one
+            ``units`` attribute, so ``lower`` and ``upper`` point to it); the
             attributes hold the method, output, number of evaluations, seed and
             confidence level.
         """
         import xarray as xr
 
+        range_attrs = {
+            "units_coordinate": "parameter_units",
+            "comment": "in the unit given for each parameter by `parameter_units`",
+        }
         units = "1" if self.method == "sobol" else self.units
         data = {
             name: ("parameter", np.asarray(v), {"units": units})
@@ -134,8 +143,21 @@ class SensitivityResult:
             data,
             coords={
                 "parameter": list(self.parameters),
-                "lower": ("parameter", [self.ranges[p][0] for p in self.parameters]),
-                "upper": ("parameter", [self.ranges[p][1] for p in self.parameters]),
+                "lower": (
+                    "parameter",
+                    [self.ranges[p][0] for p in self.parameters],
+                    {"long_name": "lower bound of the parameter's range", **range_attrs},
+                ),
+                "upper": (
+                    "parameter",
+                    [self.ranges[p][1] for p in self.parameters],
+                    {"long_name": "upper bound of the parameter's range", **range_attrs},
+                ),
+                "parameter_units": (
+                    "parameter",
+                    [self.parameter_units.get(p, "1") for p in self.parameters],
+                    {"long_name": "unit of the parameter's range"},
+                ),
             },
             attrs={
                 "method": self.method,
@@ -209,6 +231,7 @@ def _result(
     units: str,
     seed: int,
     conf_level: float,
+    parameter_units: Mapping[str, str] | None,
 ) -> SensitivityResult:
     """Collect the SALib indices `keys` of `res` into a `SensitivityResult`."""
     return SensitivityResult(
@@ -221,6 +244,9 @@ def _result(
         n_evaluations=int(X.shape[0]),
         seed=seed,
         conf_level=conf_level,
+        parameter_units={
+            k: str(u) for k, u in (parameter_units or {}).items() if k in problem["names"]
+        },
     )
 
 
@@ -234,6 +260,7 @@ def sobol_indices(
     conf_level: float = 0.95,
     output: str = "y",
     units: str = "1",
+    parameter_units: Mapping[str, str] | None = None,
 ) -> SensitivityResult:
     r"""Estimate first-order and total Sobol' indices of `function` (SALib, [3]_).
 
@@ -253,6 +280,9 @@ def sobol_indices(
         Confidence level of ``S1_conf`` and ``ST_conf``.
     output, units : str, optional
         Name and unit of the output, stored with the result.
+    parameter_units : mapping of str to str, optional
+        Parameter -> unit of its range, stored with the result; parameters not
+        listed are dimensionless (``"1"``).
 
     Returns
     -------
@@ -291,6 +321,7 @@ def sobol_indices(
     return _result(
         "sobol", ("S1", "S1_conf", "ST", "ST_conf"), res, problem, ranges, X,
         output=output, units=units, seed=seed, conf_level=conf_level,
+        parameter_units=parameter_units,
     )  # fmt: skip
 
 
@@ -305,6 +336,7 @@ def morris_indices(
     conf_level: float = 0.95,
     output: str = "y",
     units: str = "1",
+    parameter_units: Mapping[str, str] | None = None,
 ) -> SensitivityResult:
     r"""Estimate Morris elementary-effect statistics of `function` (SALib, [4]_).
 
@@ -321,7 +353,7 @@ def morris_indices(
         Number of trajectories r; ``r (D + 1)`` evaluations.  Default 64.
     num_levels : int, optional
         Grid levels p of each parameter (even); default 4.
-    seed, num_resamples, conf_level, output, units
+    seed, num_resamples, conf_level, output, units, parameter_units
         As for `sobol_indices`.
 
     Returns
@@ -349,6 +381,7 @@ def morris_indices(
     return _result(
         "morris", ("mu", "mu_star", "mu_star_conf", "sigma"), res, problem, ranges, X,
         output=output, units=units, seed=seed, conf_level=conf_level,
+        parameter_units=parameter_units,
     )  # fmt: skip
 
 
@@ -414,7 +447,7 @@ def sweep_sensitivity(
     """
     from pamdyn.sweep.outputs import OUTPUTS
     from pamdyn.sweep.runner import run_sweep
-    from pamdyn.sweep.spec import PointList, SweepSpec, canonical_name
+    from pamdyn.sweep.spec import PARAMETERS, PointList, SweepSpec, canonical_name
 
     owner = next((o for o in OUTPUTS.values() for v in o.variables if v.name == variable), None)
     if owner is None:
@@ -422,6 +455,7 @@ def sweep_sensitivity(
         raise ValueError(f"unknown output variable {variable!r}; known: {known}.")
     units = next(v.units for v in owner.variables if v.name == variable)
     canonical = {canonical_name(k): v for k, v in ranges.items()}
+    range_units = {name: PARAMETERS[name].units for name in canonical}
     fixed_ = dict(fixed or {})
     opts = {k: v for k, v in (options or {}).items() if k == owner.name}
 
@@ -443,7 +477,14 @@ def sweep_sensitivity(
 
     if method == "sobol":
         return sobol_indices(
-            function, canonical, n=n, seed=seed, output=variable, units=units, **analysis
+            function,
+            canonical,
+            n=n,
+            seed=seed,
+            output=variable,
+            units=units,
+            parameter_units=range_units,
+            **analysis,
         )
     if method == "morris":
         return morris_indices(
@@ -453,6 +494,7 @@ def sweep_sensitivity(
             seed=seed,
             output=variable,
             units=units,
+            parameter_units=range_units,
             **analysis,
         )
     raise ValueError(f"`method` must be 'sobol' or 'morris'; got {method!r}.")
